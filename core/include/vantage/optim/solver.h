@@ -1,0 +1,61 @@
+#pragma once
+// Solver: the pluggable minimiser of a CostGraph.
+//
+// Implementations live in vantage::solvers (gradient descent as in the paper's Eq. 23-25,
+// Ceres, NLopt, sampling) and are created by name from a registry there; algorithms in
+// vantage::core (the IGLOV planner) depend only on this interface.
+//
+// Contract (checked by tests/solvers contract tests for every registered solver):
+//  * Solve() minimises graph's objective starting from x (graph.num_parameters() entries);
+//    on return x holds the best point the solver found (never worse than the start when the
+//    start was feasible), inside the box bounds.
+//  * The summary's final_objective is graph.Evaluate(x) at the returned x.
+//  * Numeric failure is reported through `termination`, never by exiting or throwing.
+//
+// Usage:
+//   std::unique_ptr<Solver> s = ...;  // e.g. vantage::CreateSolver("nlopt-lbfgs", params)
+//   SolverSummary sum = s->Solve(graph, x);
+//   if (!sum.IsUsable()) { /* fall back */ }
+//   std::cout << sum.BriefReport() << "\n";
+
+#include <span>
+#include <string>
+
+#include "vantage/optim/cost_graph.h"
+
+namespace vantage {
+
+enum class TerminationType {
+  kConverged,         // a convergence criterion (gradient, step, function tolerance) was met
+  kMaxIterations,     // iteration or evaluation budget exhausted; x is the best found
+  kNoProgress,        // stopped without meeting a criterion (line search failure, stall)
+  kNumericalFailure,  // non-finite values, failed term evaluations
+  kInvalidProblem,    // the problem is malformed or not supported by this solver
+};
+
+const char* TerminationTypeName(TerminationType t);
+
+struct SolverSummary {
+  std::string solver;  // registry name of the solver that produced this summary
+  TerminationType termination = TerminationType::kInvalidProblem;
+  std::string message;
+  int iterations = 0;
+  int evaluations = 0;  // objective (+gradient) evaluations
+  double initial_objective = 0.0;
+  double final_objective = 0.0;
+  double wall_time_seconds = 0.0;
+
+  // Converged or ran out of budget with a finite, not-worse objective.
+  bool IsUsable() const;
+  // One line: "nlopt-lbfgs: CONVERGED, 12 iterations, 30 evaluations, f 3.2 -> -1.7, 0.12 ms (...)".
+  std::string BriefReport() const;
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual std::string Name() const = 0;
+  virtual SolverSummary Solve(const CostGraph& graph, std::span<double> x) const = 0;
+};
+
+}  // namespace vantage

@@ -1,0 +1,1 @@
+# Sources of the map module (added by that module's work).

@@ -1,0 +1,1 @@
+# Sources of the metrics module (added by that module's work).

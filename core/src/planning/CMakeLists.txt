@@ -1,0 +1,1 @@
+# Sources of the planning module (added by that module's work).

@@ -1,0 +1,23 @@
+# vantage::experiments — closed-loop simulation, SLAM estimator, experiment runner — and the
+# `vantage` command-line tool (cli/).
+add_library(vantage_experiments STATIC)
+add_library(vantage::experiments ALIAS vantage_experiments)
+set_target_properties(vantage_experiments PROPERTIES EXPORT_NAME experiments
+                      OUTPUT_NAME vantage_experiments POSITION_INDEPENDENT_CODE ON)
+vantage_target_options(vantage_experiments)
+target_include_directories(vantage_experiments PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vantage_experiments PUBLIC vantage::core vantage::solvers
+                      PRIVATE Ceres::ceres yaml-cpp)
+target_sources(vantage_experiments PRIVATE src/provenance.cpp)
+include(src/sources.cmake)
+
+add_executable(vantage cli/main.cpp)
+vantage_target_options(vantage)
+target_link_libraries(vantage PRIVATE vantage::experiments CLI11::CLI11)
+include(cli/sources.cmake)
+
+install(TARGETS vantage_experiments EXPORT vantageTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS vantage RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")

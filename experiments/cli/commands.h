@@ -1,0 +1,17 @@
+#pragma once
+// Each subcommand of the `vantage` CLI registers itself on the app from its own file
+// (cli/<name>_command.cpp). Adding a subcommand: one file, one line in sources.cmake, one
+// declaration here and one call in main.cpp.
+
+#include <CLI/CLI.hpp>
+
+namespace vantage::cli {
+
+// Every subcommand sets its result here; main() returns it as the process exit code.
+struct ExitCode {
+  int value = 0;
+};
+
+void RegisterVersionCommand(CLI::App& app, ExitCode& exit_code);
+
+}  // namespace vantage::cli

@@ -1,0 +1,33 @@
+// vantage: command-line entry point. Subcommands are defined in cli/*_command.cpp.
+#include <iostream>
+
+#include "commands.h"
+#include "vantage/experiments/provenance.h"
+#include "vantage/solvers/logging.h"
+
+namespace vantage::cli {
+
+void RegisterVersionCommand(CLI::App& app, ExitCode& exit_code) {
+  CLI::App* cmd = app.add_subcommand("version", "Print version and build provenance");
+  cmd->callback([&exit_code] {
+    const Provenance p = CurrentProvenance();
+    std::cout << "vantage " << p.version << " (git " << p.git_sha << ")\n";
+    exit_code.value = 0;
+  });
+}
+
+}  // namespace vantage::cli
+
+int main(int argc, char** argv) {
+  vantage::InitLogging(argv[0]);
+  CLI::App app{"vantage — active view planning of a gimbal camera for visual SLAM"};
+  app.require_subcommand(1);
+  vantage::cli::ExitCode exit_code;
+  vantage::cli::RegisterVersionCommand(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return exit_code.value;
+}

@@ -1,0 +1,1 @@
+# One file per CLI subcommand: target_sources(vantage PRIVATE cli/<name>_command.cpp).

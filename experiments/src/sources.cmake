@@ -1,0 +1,1 @@
+# Experiment sources, listed relative to experiments/.

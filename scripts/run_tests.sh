@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# README command 2: set up, build, and run the whole test suite — the Release build through
+# ctest, then an ASan+UBSan build of the tests through ctest. CI runs exactly this.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+jobs=${VANTAGE_JOBS:-$(nproc)}
+
+echo "== Release build and tests =="
+scripts/build.sh release
+ctest --test-dir build/release --output-on-failure -j "$jobs"
+
+echo "== ASan + UBSan build and tests =="
+scripts/build.sh asan
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build/asan --output-on-failure -j "$jobs"

@@ -1,0 +1,1 @@
+# Solver sources (one per solver), listed relative to solvers/.

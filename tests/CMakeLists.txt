@@ -1,0 +1,46 @@
+# GoogleTest suite, run through ctest. One executable per module (tests/<module>/).
+find_package(GTest REQUIRED)
+
+set(VANTAGE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "The project's shared/ folder (paper, reference trajectories)")
+
+# Test main: initialises glog (Debian's Ceres needs it) before running the tests.
+add_library(vantage_test_main STATIC common/test_main.cpp)
+target_link_libraries(vantage_test_main PUBLIC GTest::gtest GTest::gmock PRIVATE vantage::solvers)
+vantage_target_options(vantage_test_main)
+
+include(GoogleTest)
+
+# vantage_add_test(<name> SOURCES <files...> [LIBS <targets...>])
+function(vantage_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  vantage_target_options(${name})
+  target_link_libraries(${name} PRIVATE vantage_test_main ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    VANTAGE_SHARED_DIR="${VANTAGE_SHARED_DIR}"
+    VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+vantage_add_test(vantage_common_tests
+  SOURCES common/status_test.cpp optim/cost_graph_test.cpp
+  LIBS vantage::core)
+
+foreach(module map metrics planning solvers experiments)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
+# find_package(vantage) from a downstream project against the install tree (not meaningful
+# under sanitizers: the installed static libraries would need the sanitizer runtime).
+if(NOT VANTAGE_SANITIZE)
+  add_test(NAME downstream_find_package
+           COMMAND ${CMAKE_COMMAND}
+                   -DVANTAGE_BUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DDOWNSTREAM_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/downstream
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream_work
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_downstream_test.cmake)
+  set_tests_properties(downstream_find_package PROPERTIES TIMEOUT 900)
+endif()
