@@ -1,0 +1,3 @@
+vantage_add_test(vantage_runner_tests
+  SOURCES config_test.cpp
+  LIBS vantage::experiments)
