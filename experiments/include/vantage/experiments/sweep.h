@@ -1,0 +1,74 @@
+#pragma once
+// Sweeps: the cartesian grid of runs, sharding, resumable parallel execution.
+//
+// A sweep file lists, under `sweep:`, config keys with the values to try (and `seeds`):
+//
+//   base: configs/sim2.yaml            # optional scenario layered over the defaults
+//   sweep:
+//     planner.name: [rsdt, iglov]
+//     planner.solver: [gd, nlopt-lbfgs]
+//     polynomial.degree: [4, 6, 8]
+//   seeds: 3                            # seeds 0, 1, 2 (or a list: [0, 7, 9])
+//
+// ExpandGrid() turns it into RunSpecs in a fixed order (keys sorted, last key fastest, seed
+// fastest of all). A run's id is derived from its parameters and seed only, so it is the same
+// in every shard and every restart. Shard I of N takes runs i with i % N == I. RunSweep()
+// skips runs whose record already exists (a killed sweep resumes and loses nothing) and runs the
+// rest on `jobs` threads; every run is independent and seeded from its spec, so records do not
+// depend on the thread count.
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "vantage/common/status.h"
+#include "vantage/experiments/results.h"
+
+namespace vantage {
+
+struct RunSpec {
+  std::string id;                             // e.g. "planner=iglov,polynomial.degree=6,seed=2"
+  std::map<std::string, std::string> params;  // config key -> value (as YAML scalar text)
+  std::uint64_t seed = 0;
+};
+
+struct SweepGrid {
+  std::string base;  // optional config file layered under the grid ("" = defaults only)
+  std::map<std::string, std::vector<std::string>> axes;  // key -> values
+  std::vector<std::uint64_t> seeds = {0};
+};
+
+// Reads a sweep file; errors name file, line and key.
+StatusOr<SweepGrid> ReadSweepFile(const std::string& path);
+std::vector<RunSpec> ExpandGrid(const SweepGrid& grid);
+// "I/N" -> (I, N), 0 <= I < N.
+Status ParseShard(const std::string& text, int* index, int* count);
+std::vector<RunSpec> SelectShard(const std::vector<RunSpec>& runs, int index, int count);
+// A file-name-safe, stable id for a spec (params sorted, then seed).
+std::string MakeRunId(const std::map<std::string, std::string>& params, std::uint64_t seed);
+
+// Executes one run; must be thread-safe and deterministic in (spec).
+using RunFunction = std::function<RunRecord(const RunSpec&)>;
+
+struct SweepProgress {
+  int total = 0;     // runs in this shard
+  int skipped = 0;   // already had a record
+  int finished = 0;  // finished in this invocation
+  int failed = 0;    // outcome != ok among finished
+};
+
+struct SweepOptions {
+  int jobs = 1;            // worker threads (>= 1)
+  std::string out_dir;     // records go to <out_dir>/runs/
+  // Called (serialised, from worker threads) after each finished run; may draw a progress bar.
+  std::function<void(const SweepProgress&, const RunRecord&)> on_run_finished;
+};
+
+// Runs every spec without a record in out_dir. Returns the final progress, or an error if a
+// record could not be written (the run's result is then reported, not silently lost).
+StatusOr<SweepProgress> RunSweep(const std::vector<RunSpec>& runs, const RunFunction& run,
+                                 const SweepOptions& options);
+
+}  // namespace vantage

@@ -1,0 +1,213 @@
+#include "vantage/experiments/results.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace vantage {
+namespace fs = std::filesystem;
+
+const char* RunOutcomeName(RunOutcome o) {
+  switch (o) {
+    case RunOutcome::kOk: return "ok";
+    case RunOutcome::kTrackingLost: return "tracking_lost";
+    case RunOutcome::kError: return "error";
+  }
+  return "error";
+}
+
+bool ParseRunOutcome(const std::string& s, RunOutcome* out) {
+  for (RunOutcome o : {RunOutcome::kOk, RunOutcome::kTrackingLost, RunOutcome::kError}) {
+    if (s == RunOutcomeName(o)) {
+      *out = o;
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof(buf), "\\u%04x", static_cast<unsigned>(c));
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string Number(double v) {
+  if (!std::isfinite(v)) return "null";  // JSON has no NaN/Inf; readers treat null as missing
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string RunRecordToJson(const RunRecord& r) {
+  std::ostringstream o;
+  o << "{\"run_id\":" << Quote(r.run_id) << ",\"params\":{";
+  bool first = true;
+  for (const auto& [k, v] : r.params) {
+    o << (first ? "" : ",") << Quote(k) << ":" << Quote(v);
+    first = false;
+  }
+  o << "},\"seed\":" << r.seed << ",\"outcome\":" << Quote(RunOutcomeName(r.outcome))
+    << ",\"message\":" << Quote(r.message) << ",\"metrics\":{";
+  first = true;
+  for (const auto& [k, v] : r.metrics) {
+    o << (first ? "" : ",") << Quote(k) << ":" << Number(v);
+    first = false;
+  }
+  o << "},\"failure\":{\"time\":" << Number(r.failure_time) << ",\"x\":" << Number(r.failure_x)
+    << ",\"y\":" << Number(r.failure_y) << ",\"z\":" << Number(r.failure_z) << "}"
+    << ",\"provenance\":{\"version\":" << Quote(r.version) << ",\"git_sha\":" << Quote(r.git_sha)
+    << ",\"host\":" << Quote(r.host) << ",\"config_hash\":" << Quote(r.config_hash)
+    << ",\"wall_time_seconds\":" << Number(r.wall_time_seconds) << "}}";
+  return o.str();
+}
+
+StatusOr<RunRecord> RunRecordFromJson(const std::string& json, const std::string& source) {
+  // JSON is a subset of YAML 1.2: yaml-cpp parses it, we check the shape.
+  YAML::Node n;
+  try {
+    n = YAML::Load(json);
+  } catch (const YAML::Exception& ex) {
+    return Status::ParseError(source + ":" + std::to_string(ex.mark.line + 1) + ": " + ex.msg);
+  }
+  auto bad = [&source](const std::string& what) {
+    return Status::ParseError(source + ": not a vantage run record (" + what + ")");
+  };
+  if (!n.IsMap() || !n["run_id"] || !n["params"] || !n["outcome"] || !n["metrics"]) {
+    return bad("missing run_id, params, outcome or metrics");
+  }
+  RunRecord r;
+  try {
+    auto number = [](const YAML::Node& v) {
+      return (!v || v.IsNull()) ? std::nan("") : v.as<double>();
+    };
+    r.run_id = n["run_id"].as<std::string>();
+    for (const auto& kv : n["params"]) r.params[kv.first.as<std::string>()] = kv.second.as<std::string>();
+    r.seed = n["seed"].as<std::uint64_t>();
+    if (!ParseRunOutcome(n["outcome"].as<std::string>(), &r.outcome)) return bad("outcome");
+    r.message = n["message"] ? n["message"].as<std::string>() : "";
+    for (const auto& kv : n["metrics"]) r.metrics[kv.first.as<std::string>()] = number(kv.second);
+    if (const YAML::Node f = n["failure"]) {
+      r.failure_time = number(f["time"]);
+      r.failure_x = number(f["x"]);
+      r.failure_y = number(f["y"]);
+      r.failure_z = number(f["z"]);
+    }
+    if (const YAML::Node p = n["provenance"]) {
+      r.version = p["version"].as<std::string>("");
+      r.git_sha = p["git_sha"].as<std::string>("");
+      r.host = p["host"].as<std::string>("");
+      r.config_hash = p["config_hash"].as<std::string>("");
+      r.wall_time_seconds = number(p["wall_time_seconds"]);
+    }
+  } catch (const YAML::Exception& ex) {
+    return bad(ex.msg);
+  }
+  return r;
+}
+
+Status WriteFileAtomically(const std::string& path, const std::string& text) {
+  std::error_code ec;
+  const fs::path target(path);
+  if (target.has_parent_path()) {
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) return Status::IoError(target.parent_path().string() + ": cannot create: " + ec.message());
+  }
+  const fs::path tmp = target.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return Status::IoError(tmp.string() + ": cannot open for writing");
+    out << text;
+    out.flush();
+    if (!out) return Status::IoError(tmp.string() + ": write failed");
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    return Status::IoError(path + ": cannot rename into place");
+  }
+  return Status::Ok();
+}
+
+Status WriteRunRecord(const RunRecord& r, const std::string& dir) {
+  if (r.run_id.empty() || r.run_id.find('/') != std::string::npos) {
+    return Status::InvalidArgument("invalid run id '" + r.run_id + "'");
+  }
+  return WriteFileAtomically((fs::path(dir) / "runs" / (r.run_id + ".json")).string(),
+                             RunRecordToJson(r) + "\n");
+}
+
+bool RunRecordExists(const std::string& dir, const std::string& run_id) {
+  std::error_code ec;
+  return fs::is_regular_file(fs::path(dir) / "runs" / (run_id + ".json"), ec);
+}
+
+StatusOr<std::vector<RunRecord>> ReadRunRecords(const std::vector<std::string>& dirs) {
+  std::map<std::string, std::pair<RunRecord, std::string>> by_id;  // id -> (record, json)
+  for (const std::string& dir : dirs) {
+    const fs::path runs = fs::path(dir) / "runs";
+    std::error_code ec;
+    if (!fs::is_directory(runs, ec)) {
+      return Status::NotFound(dir + ": no results (expected a folder " + runs.string() + ")");
+    }
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(runs, ec)) {
+      if (e.path().extension() == ".json") files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files) {
+      std::ifstream in(f);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      StatusOr<RunRecord> r = RunRecordFromJson(ss.str(), f.string());
+      if (!r.ok()) return r.status();
+      const std::string json = RunRecordToJson(*r);
+      auto it = by_id.find(r->run_id);
+      if (it != by_id.end()) {
+        // The same run in two shards: fine if identical apart from timing and host.
+        RunRecord a = it->second.first, b = *r;
+        a.wall_time_seconds = b.wall_time_seconds = 0;
+        a.host = b.host = "";
+        if (RunRecordToJson(a) != RunRecordToJson(b)) {
+          return Status::FailedPrecondition("run " + r->run_id + " appears in " +
+                                            it->second.second + " and " + f.string() +
+                                            " with different results");
+        }
+        continue;
+      }
+      std::string id = r->run_id;  // copied first: the record is moved below
+      by_id.emplace(std::move(id), std::make_pair(std::move(*r), f.string()));
+    }
+  }
+  std::vector<RunRecord> out;
+  out.reserve(by_id.size());
+  for (auto& [id, rec] : by_id) out.push_back(std::move(rec.first));
+  return out;
+}
+
+}  // namespace vantage

@@ -1,0 +1,190 @@
+#include "vantage/experiments/sweep.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+namespace vantage {
+namespace {
+
+std::string Line(const std::string& path, const YAML::Node& n) {
+  return path + ":" + std::to_string(n.Mark().line + 1);
+}
+
+// Largest sensible seed count for one sweep file; guards against typos like `seeds: 1e9`.
+constexpr std::int64_t kMaxSeeds = 100000;
+
+}  // namespace
+
+StatusOr<SweepGrid> ReadSweepFile(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    return Status::IoError(path + ": cannot open sweep file");
+  } catch (const YAML::Exception& ex) {
+    return Status::ParseError(path + ":" + std::to_string(ex.mark.line + 1) + ": " + ex.msg);
+  }
+  if (!root.IsMap()) return Status::ParseError(path + ": a sweep file is a map (base, sweep, seeds)");
+  SweepGrid grid;
+  try {
+    for (const auto& kv : root) {
+      const std::string key = kv.first.as<std::string>();
+      const YAML::Node& v = kv.second;
+      if (key == "base") {
+        if (!v.IsScalar()) return Status::ParseError(Line(path, v) + ": key 'base': expected a file path");
+        grid.base = v.Scalar();
+      } else if (key == "sweep") {
+        if (!v.IsMap()) return Status::ParseError(Line(path, v) + ": key 'sweep': expected a map of key: [values]");
+        for (const auto& axis : v) {
+          const std::string name = axis.first.as<std::string>();
+          std::vector<std::string> values;
+          if (axis.second.IsSequence()) {
+            for (const auto& item : axis.second) {
+              if (!item.IsScalar()) {
+                return Status::ParseError(Line(path, item) + ": key 'sweep." + name + "': values must be scalars");
+              }
+              values.push_back(item.Scalar());
+            }
+          } else if (axis.second.IsScalar()) {
+            values.push_back(axis.second.Scalar());
+          }
+          if (values.empty()) {
+            return Status::ParseError(Line(path, axis.second) + ": key 'sweep." + name + "': no values");
+          }
+          grid.axes[name] = values;
+        }
+      } else if (key == "seeds") {
+        grid.seeds.clear();
+        if (v.IsSequence()) {
+          for (const auto& s : v) grid.seeds.push_back(s.as<std::uint64_t>());
+        } else {
+          const std::int64_t n = v.as<std::int64_t>();
+          if (n < 1 || n > kMaxSeeds) {
+            return Status::InvalidArgument(Line(path, v) + ": key 'seeds': " + v.Scalar() +
+                                           " is out of range [1, " + std::to_string(kMaxSeeds) + "]");
+          }
+          for (std::int64_t s = 0; s < n; ++s) grid.seeds.push_back(static_cast<std::uint64_t>(s));
+        }
+        if (grid.seeds.empty()) return Status::InvalidArgument(Line(path, v) + ": key 'seeds': empty");
+      } else {
+        return Status::InvalidArgument(Line(path, kv.first) + ": unknown key '" + key +
+                                       "' (expected base, sweep, seeds)");
+      }
+    }
+  } catch (const YAML::Exception& ex) {
+    return Status::ParseError(path + ":" + std::to_string(ex.mark.line + 1) + ": " + ex.msg);
+  }
+  return grid;
+}
+
+std::string MakeRunId(const std::map<std::string, std::string>& params, std::uint64_t seed) {
+  std::string exact;
+  for (const auto& [k, v] : params) exact += k + "=" + v + ",";
+  exact += "seed=" + std::to_string(seed);
+  std::string safe;
+  for (char c : exact) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '.' || c == '_' || c == '=' || c == ',' || c == '-';
+    safe += ok ? c : '_';
+  }
+  // The readable part may collide after sanitising; a hash of the exact text keeps ids unique.
+  std::uint32_t h = 2166136261u;  // FNV-1a 32
+  for (unsigned char c : exact) {
+    h ^= c;
+    h *= 16777619u;
+  }
+  char buf[10];
+  std::snprintf(buf, sizeof(buf), "%08x", h);
+  return safe + "~" + buf;
+}
+
+std::vector<RunSpec> ExpandGrid(const SweepGrid& grid) {
+  std::vector<std::map<std::string, std::string>> points = {{}};
+  for (const auto& [key, values] : grid.axes) {  // std::map: keys sorted
+    std::vector<std::map<std::string, std::string>> next;
+    for (const auto& p : points) {
+      for (const std::string& v : values) {
+        auto q = p;
+        q[key] = v;
+        next.push_back(std::move(q));
+      }
+    }
+    points = std::move(next);
+  }
+  std::vector<RunSpec> runs;
+  for (const auto& p : points) {
+    for (std::uint64_t seed : grid.seeds) {
+      runs.push_back(RunSpec{MakeRunId(p, seed), p, seed});
+    }
+  }
+  return runs;
+}
+
+Status ParseShard(const std::string& text, int* index, int* count) {
+  int i = -1, n = -1;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 0 || i >= n) {
+    return Status::InvalidArgument("--shard '" + text + "': expected I/N with 0 <= I < N");
+  }
+  *index = i;
+  *count = n;
+  return Status::Ok();
+}
+
+std::vector<RunSpec> SelectShard(const std::vector<RunSpec>& runs, int index, int count) {
+  std::vector<RunSpec> out;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (static_cast<int>(i % static_cast<size_t>(count)) == index) out.push_back(runs[i]);
+  }
+  return out;
+}
+
+StatusOr<SweepProgress> RunSweep(const std::vector<RunSpec>& runs, const RunFunction& run,
+                                 const SweepOptions& options) {
+  if (options.jobs < 1) return Status::InvalidArgument("--jobs must be >= 1");
+  if (options.out_dir.empty()) return Status::InvalidArgument("no output folder given");
+  SweepProgress progress;
+  progress.total = static_cast<int>(runs.size());
+  std::vector<const RunSpec*> todo;
+  for (const RunSpec& s : runs) {
+    if (RunRecordExists(options.out_dir, s.id)) {
+      ++progress.skipped;
+    } else {
+      todo.push_back(&s);
+    }
+  }
+  std::atomic<size_t> next{0};
+  std::mutex mutex;
+  Status first_error;
+  auto worker = [&] {
+    while (true) {
+      const size_t i = next.fetch_add(1);
+      if (i >= todo.size()) return;
+      RunRecord record = run(*todo[i]);
+      const Status written = WriteRunRecord(record, options.out_dir);
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!written.ok()) {
+        if (first_error.ok()) first_error = written;
+        next = todo.size();  // stop handing out work: the results folder is unusable
+        return;
+      }
+      ++progress.finished;
+      if (record.outcome != RunOutcome::kOk) ++progress.failed;
+      if (options.on_run_finished) options.on_run_finished(progress, record);
+    }
+  };
+  const int threads = std::min<int>(options.jobs, static_cast<int>(std::max<size_t>(todo.size(), 1)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (!first_error.ok()) return first_error;
+  return progress;
+}
+
+}  // namespace vantage
