@@ -52,7 +52,7 @@ TEST(RunRecord, JsonRoundTripIsBitExact) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1e6, 1e6);
   RunRecord q = r;
-  for (int i = 0; i < 200; ++i) q.metrics["m" + std::to_string(i)] = u(rng) * std::pow(10.0, i % 40 - 20);
+  for (int i = 0; i < 200; ++i) q.metrics[std::to_string(i) + "m"] = u(rng) * std::pow(10.0, i % 40 - 20);
   StatusOr<RunRecord> qb = RunRecordFromJson(RunRecordToJson(q), "mem");
   ASSERT_TRUE(qb.ok());
   for (const auto& [k, v] : q.metrics) {
