@@ -14,6 +14,10 @@ target_sources(vantage_experiments PRIVATE src/config.cpp src/provenance.cpp src
                                            src/sweep.cpp src/table.cpp)
 include(src/sources.cmake)
 
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake)
+file(GLOB_RECURSE vantage_config_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/*.yaml)
+vantage_embed_files(vantage_experiments BASE_DIR ${PROJECT_SOURCE_DIR} FILES ${vantage_config_files})
+
 add_executable(vantage cli/main.cpp)
 vantage_target_options(vantage)
 target_link_libraries(vantage PRIVATE vantage::experiments CLI11::CLI11)
