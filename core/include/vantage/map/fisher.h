@@ -1,6 +1,12 @@
 #pragma once
 // Fisher information of one observed point for the camera pose (paper Eq. 2-5).
 //
+// Pose perturbation (used by every Jacobian here): ξ = [δt, δφ] acts on the camera pose
+// (R_wc, t_wc) as t_wc ← t_wc + δt (world frame) and R_wc ← R_wc · exp(δφ^) (right
+// perturbation). The SE(3) right perturbation T·exp(δξ^) differs only by t ← t + R δρ, i.e.
+// J_se3 = J · diag(R, I); its FIM diag(Rᵀ, I)·FIM·diag(R, I) is an orthogonal similarity of
+// ours, so every criterion below (trace, log det, eigenvalues) is the same for both.
+//
 // Measurement models:
 //  * Bearing (default, the paper's): g(ξ, p) = p^c/‖p^c‖ with p^c = R^T (p^w − t). Its 3×6
 //    Jacobian w.r.t. the pose ξ = [t, φ] (right perturbation R·exp(φ^)) is
@@ -9,14 +15,35 @@
 //    depends only on the distance: rotation invariance (Zhang & Scaramuzza 2019), so the
 //    scalar information needs only the camera position. The 2×6 form uses an orthonormal
 //    basis of the tangent plane at g instead and gives the same FIM.
-//  * RGB-D (option): z = (u, v, depth) of a pinhole camera looking at the point, with
-//    Q* = diag(δp², δp², δz²), δp² = 0.25 px², δz = 1.425e-6·z² (z and δz in mm) (Sec. V-B).
+//    Spectrum (closed form, used by FisherInformation): the FIM has rank 2; its two non-zero
+//    eigenvalues are both (1 + 1/d²)/σ² (full 6×6) and both 1/(σ² d²) (3×3 position block).
+//  * RGB-D (option): z = (u, v, depth) of a pinhole camera (focal length f [px], principal
+//    point at the image centre) looking at the point, with Q* = diag(δp², δp², δz²) (Sec. V-B):
+//    δp² = 0.25 px² and δz = 1.425e-6·z² with z and δz in millimetres (Proença & Gao 2018,
+//    the Kinect depth model of Khoshelham & Elberink; equivalently δz[m] = 1.425e-3·z[m]²).
+//    We read the paper's "(mm²)" as the unit of z². Internally depth is in metres, so the
+//    FIM has units px⁻²·(…) mixed with m⁻² exactly as J's rows are (px, px, m) per (m, rad).
+//    A single RGB-D observation's FIM has rank 3 (its position block is full rank).
 //
-// Criteria of the 6×6 FIM (or of its 3×3 position block): T-opt (trace, the paper's default),
-// D-opt (log det), E-opt (min eigenvalue).
+// Criteria of the 6×6 FIM (FisherBlock::kFull) or of its 3×3 position block (kPosition):
+//  * T-opt: trace (the paper's default, Eq. 5).
+//  * D-opt: log det(I + F). A single point's FIM is rank-deficient (rank 2 for the bearing
+//    model), so log det F = −∞ for every camera; log det(I + F) = Σ_k log(1 + λ_k) is the
+//    D-criterion with a unit prior information, finite, ≥ 0 and increasing in every eigenvalue.
+//  * E-opt: the smallest *structurally non-zero* eigenvalue, i.e. the r-th largest eigenvalue
+//    with r = min(ObservationRank(model), block size) (2 for the bearing model, 3 for RGB-D).
+//    The plain λ_min of a single observation's FIM is identically 0 and would carry no
+//    information; the r-th largest is the weakest direction among the observable ones.
+// All criteria are ≥ 0, so the product of Eq. 9 keeps its meaning; they are never NaN.
+//
+// Usage:
+//   vantage::FisherOptions fo;                    // bearing model, trace, full FIM, σ = 1
+//   double info = vantage::FisherInformation(fo, camera_position, voxel_centre);
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace vantage {
 
@@ -54,5 +81,48 @@ Eigen::Matrix<double, 3, 6> BearingJacobian(const Eigen::Matrix3d& R_wc,
 // min_distance.
 double FisherInformation(const FisherOptions& options, const Eigen::Vector3d& camera,
                          const Eigen::Vector3d& p_w);
+
+// ---- Additional building blocks (tests, ablations) ------------------------------------
+
+// 2×6 tangent-plane bearing Jacobian Bᵀ·∂g/∂ξ, B = 3×2 orthonormal basis of the plane ⊥ g.
+// With noise σ² I₂ on the tangent plane it gives the same FIM as the 3×6 form.
+Eigen::Matrix<double, 2, 6> BearingTangentJacobian(const Eigen::Matrix3d& R_wc,
+                                                   const Eigen::Vector3d& t_wc,
+                                                   const Eigen::Vector3d& p_w);
+
+// 3×6 Jacobian of z = (f x/z, f y/z, z) (p^c = (x, y, z), pixels relative to the principal
+// point, depth in metres) w.r.t. [t, φ]. Requires the point in front of the camera (z > 0).
+Eigen::Matrix<double, 3, 6> RgbdJacobian(const Eigen::Matrix3d& R_wc, const Eigen::Vector3d& t_wc,
+                                         const Eigen::Vector3d& p_w, double focal_length_px);
+// RGB-D depth noise std δz [m] at depth z [m] (Sec. V-B, see the header comment).
+double RgbdDepthStd(const FisherOptions& options, double depth_m);
+// FIM Jᵀ Q*⁻¹ J of the RGB-D model; zero if the point's depth is below min_distance.
+Matrix6d RgbdFisherMatrix(const FisherOptions& options, const Eigen::Matrix3d& R_wc,
+                          const Eigen::Vector3d& t_wc, const Eigen::Vector3d& p_w);
+// FIM of the options' measurement model (bearing: σ = options.bearing_sigma); zero if the
+// point is closer than min_distance.
+Matrix6d FisherMatrix(const FisherOptions& options, const Eigen::Matrix3d& R_wc,
+                      const Eigen::Vector3d& t_wc, const Eigen::Vector3d& p_w);
+
+// Rank of one observation's FIM: 2 (bearing), 3 (RGB-D).
+int ObservationRank(MeasurementModel model);
+// The options' criterion (on the options' block) of a single observation's FIM, as defined in
+// the header comment. Symmetric PSD input expected; the result is ≥ 0 and finite for finite
+// input.
+double EvaluateFisherCriterion(const FisherOptions& options, const Matrix6d& fim);
+
+// Rotation R_wc of a camera at `camera` whose optical axis (camera z) points at `target`
+// (camera x horizontal when possible). Both criteria of both models are invariant to the roll
+// about the optical axis, so the choice of x does not matter. Identity if target == camera.
+Eigen::Matrix3d LookAtRotation(const Eigen::Vector3d& camera, const Eigen::Vector3d& target);
+
+// Names for configs/CLI: "trace" | "logdet" | "min_eigenvalue", "full" | "position",
+// "bearing" | "rgbd".
+const char* FisherCriterionName(FisherCriterion criterion);
+const char* FisherBlockName(FisherBlock block);
+const char* MeasurementModelName(MeasurementModel model);
+std::optional<FisherCriterion> FisherCriterionFromName(std::string_view name);
+std::optional<FisherBlock> FisherBlockFromName(std::string_view name);
+std::optional<MeasurementModel> MeasurementModelFromName(std::string_view name);
 
 }  // namespace vantage

@@ -39,7 +39,11 @@ namespace vantage {
 
 using PointId = std::uint64_t;
 
-// Voxel address: OctoMap's key layout (k = floor(coord / resolution) + 2^15 per axis).
+// Voxel address: OctoMap's key layout at tree depth 16, per axis
+//   k = floor(coord · (1/resolution)) + 2^15,   k ∈ [0, 2^16 − 1],
+// computed exactly as octomap::OcTreeBaseImpl::coordToKey (which multiplies by the inverse
+// resolution), so a VoxelKey converts to an octomap::OcTreeKey field by field. The voxel centre
+// is (k − 2^15 + 0.5) · resolution (octomap's keyToCoord).
 struct VoxelKey {
   std::uint16_t x = 0, y = 0, z = 0;
   friend bool operator==(const VoxelKey&, const VoxelKey&) = default;
@@ -60,6 +64,13 @@ struct InformationMapOptions {
   // Whether the validated options are usable; on failure *error names the field.
   bool IsValid(std::string* error) const;
 };
+
+// Key offset 2^15 (octomap's tree_max_val at depth 16) and neighbourhood size N_ne = 27 (Eq. 6).
+inline constexpr int kVoxelKeyOffset = 32768;
+inline constexpr int kNeighbourhoodSize = 27;
+// Per-voxel point cap: keeps the neighbourhood sums S1 = Σ N^D in int32 and 27·S2 − S1² (the
+// exact variance numerator, S2 = Σ (N^D)²) in int64. Insert/Move into a full voxel fail.
+inline constexpr int kMaxPointsPerVoxel = 50'000'000;
 
 // Read-only view of one occupied voxel, passed to iteration callbacks.
 struct VoxelView {
@@ -83,6 +94,8 @@ class InformationMap {
   Status Move(PointId id, const Eigen::Vector3d& position);
   Status Remove(PointId id);
   void Clear();
+  // Pre-allocates for about this many points and occupied voxels (optional; avoids rehashing).
+  void Reserve(std::size_t num_points, std::size_t num_voxels);
 
   const InformationMapOptions& options() const;
   double resolution() const;
@@ -94,20 +107,28 @@ class InformationMap {
   Eigen::Vector3d CenterOf(const VoxelKey& key) const;
   std::optional<Eigen::Vector3d> PointPosition(PointId id) const;
 
-  int Count(const VoxelKey& key) const;          // 0 for an empty voxel
-  double Distribution(const VoxelKey& key) const;  // I^D, Eq. 8 (cached)
-  // I^F of the voxel seen from camera position `camera` (Eq. 5).
+  int Count(const VoxelKey& key) const;  // 0 for an empty voxel
+  // I^D, Eq. 8, from the neighbourhood sums maintained incrementally: μ = S1/27,
+  // σ = sqrt(27·S2 − S1²)/27 (population std, exact integer numerator). The layers are defined
+  // on the map's voxels V_i, i.e. occupied ones: 0 for an empty voxel.
+  double Distribution(const VoxelKey& key) const;
+  // I^F of the voxel seen from camera position `camera` (Eq. 5). Purely geometric (the voxel
+  // centre seen from the camera), so also defined for an empty voxel.
   double Fisher(const Eigen::Vector3d& camera, const VoxelKey& key) const;
-  // I = I^D · I^F (Eq. 9).
+  // I = I^D · I^F (Eq. 9); 0 for an empty voxel.
   double Weighted(const Eigen::Vector3d& camera, const VoxelKey& key) const;
   double Layer(InformationLayer layer, const Eigen::Vector3d& camera, const VoxelKey& key) const;
 
   // Calls f for every occupied voxel whose centre lies within `radius` of `center`
-  // (S_np of Eq. 12). Cost proportional to the voxels in the ball's bounding box.
+  // (S_np of Eq. 12). Cost proportional to min(voxels in the ball's bounding box, occupied
+  // voxels). Order: deterministic for a given sequence of updates (box order, or insertion
+  // order when the box has more cells than the map has voxels). Nothing for a non-finite
+  // center or a negative / non-finite radius.
   void ForEachVoxelWithin(const Eigen::Vector3d& center, double radius,
                           const std::function<void(const VoxelView&)>& f) const;
   // Calls f for every occupied voxel (order unspecified but deterministic for a given
-  // sequence of updates).
+  // sequence of updates). Implementation: voxels are kept in a dense insertion-ordered list
+  // and a voxel that becomes empty is swap-removed (the last voxel takes its place).
   void ForEachVoxel(const std::function<void(const VoxelView&)>& f) const;
 
   // Highest occupied voxel-centre z within horizontal distance `radius` of (x, y); nullopt if
