@@ -2,4 +2,5 @@
 # (Eq. 6-9) and its OctoMap / CSV export.
 target_sources(vantage_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/fisher.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/information_map.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/information_map.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/map_export.cpp)
