@@ -1,1 +1,2 @@
 # Experiment sources, listed relative to experiments/.
+target_sources(vantage_experiments PRIVATE src/point_cloud_generator.cpp)

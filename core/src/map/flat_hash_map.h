@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "huge_page_allocator.h"
+
 namespace vantage::internal {
 
 template <typename V>
@@ -107,7 +109,7 @@ class FlatHashMap {
   std::size_t Home(std::uint64_t key) const { return static_cast<std::size_t>(Mix(key)) & mask_; }
 
   void Rehash(std::size_t capacity) {
-    std::vector<SlotEntry> old(capacity);
+    std::vector<SlotEntry, HugePageAllocator<SlotEntry>> old(capacity);
     old.swap(slots_);
     mask_ = capacity - 1;
     for (SlotEntry& entry : old) {
@@ -123,7 +125,7 @@ class FlatHashMap {
     std::uint64_t key = kEmptyKey;
     V value{};
   };
-  std::vector<SlotEntry> slots_;
+  std::vector<SlotEntry, HugePageAllocator<SlotEntry>> slots_;
   std::size_t mask_ = 0;
   std::size_t size_ = 0;  // entries in the table (side slot not included)
   std::optional<V> side_;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "flat_hash_map.h"
+#include "huge_page_allocator.h"
 
 namespace vantage {
 namespace {
@@ -72,12 +73,29 @@ bool InformationMapOptions::IsValid(std::string* error) const {
   return fisher.IsValid(error);
 }
 
+// Storage: voxels live in bricks of 8×8×2 cells (a flat hash map from the brick key to an
+// index into a brick array), so the 27-voxel neighbourhood of a count change touches at most 8
+// bricks (on average 1.25²·2 ≈ 3.1 lookups) instead of 27 hash lookups. For every *occupied* cell
+// the brick keeps N^D and the neighbourhood sums S1 = Σ N^D, S2 = Σ (N^D)² (Eq. 6-7); empty
+// cells hold zeros. A brick is released when its last voxel empties (indices are reused LIFO).
 struct InformationMap::Impl {
-  struct Voxel {
-    std::int32_t count = 0;   // N^D
-    std::int32_t s1 = 0;      // Σ N^D over the 27-neighbourhood (this voxel included)
-    std::int64_t s2 = 0;      // Σ (N^D)² over the neighbourhood
-    std::uint32_t order = 0;  // index in voxel_order
+  // Brick shape 8×8×2 cells: SLAM maps of terrain are wide and flat, so flat bricks waste
+  // little memory on empty layers and keep the brick index small (cache resident).
+  static constexpr int kXYBits = 3;  // 8 cells along x and y
+  static constexpr int kZBits = 1;   // 2 cells along z
+  static constexpr int kXYMask = (1 << kXYBits) - 1;
+  static constexpr int kZMask = (1 << kZBits) - 1;
+  static constexpr int kBrickCells = 1 << (2 * kXYBits + kZBits);
+
+  struct Cell {
+    std::int32_t count = 0;  // N^D
+    std::int32_t s1 = 0;     // Σ N^D over the 27-neighbourhood (this voxel included)
+    std::int64_t s2 = 0;     // Σ (N^D)² over the neighbourhood
+  };
+  struct Brick {
+    std::array<Cell, kBrickCells> cells{};
+    std::uint64_t key = 0;      // packed brick coordinates
+    std::int32_t occupied = 0;  // cells with count > 0 (0: the brick is free)
   };
   struct Point {
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
@@ -86,6 +104,13 @@ struct InformationMap::Impl {
 
   explicit Impl(const InformationMapOptions& o)
       : options(o), inverse_resolution(1.0 / o.resolution) {}
+
+  static std::uint64_t BrickKey(int x, int y, int z) {
+    return Pack(x >> kXYBits, y >> kXYBits, z >> kZBits);
+  }
+  static int Local(int x, int y, int z) {
+    return (x & kXYMask) | ((y & kXYMask) << kXYBits) | ((z & kZMask) << (2 * kXYBits));
+  }
 
   std::optional<VoxelKey> KeyOf(const Eigen::Vector3d& p) const {
     std::array<std::uint16_t, 3> k{};
@@ -107,75 +132,113 @@ struct InformationMap::Impl {
             (static_cast<int>(key.z) - kVoxelKeyOffset + 0.5) * r};
   }
 
-  // Calls f(packed neighbour key) for the in-range voxels of the 3×3×3 neighbourhood.
+  Brick* FindBrick(int x, int y, int z) {
+    const std::uint32_t* index = brick_index.Find(BrickKey(x, y, z));
+    return index == nullptr ? nullptr : &bricks[*index];
+  }
+  const Brick* FindBrick(int x, int y, int z) const {
+    return const_cast<Impl*>(this)->FindBrick(x, y, z);
+  }
+  // The occupied cell at key k, or null.
+  const Cell* FindCell(const VoxelKey& k) const {
+    const Brick* b = FindBrick(k.x, k.y, k.z);
+    if (b == nullptr) return nullptr;
+    const Cell& c = b->cells[Local(k.x, k.y, k.z)];
+    return c.count > 0 ? &c : nullptr;
+  }
+
+  Brick& GetOrCreateBrick(int x, int y, int z) {
+    const std::uint64_t key = BrickKey(x, y, z);
+    if (const std::uint32_t* index = brick_index.Find(key)) return bricks[*index];
+    std::uint32_t index = 0;
+    if (!free_bricks.empty()) {
+      index = free_bricks.back();
+      free_bricks.pop_back();
+    } else {
+      index = static_cast<std::uint32_t>(bricks.size());
+      bricks.emplace_back();
+    }
+    bricks[index].key = key;
+    brick_index.Insert(key, index);
+    return bricks[index];
+  }
+
+  // Calls f(Cell&) for the in-range cells of the 3×3×3 neighbourhood of (x, y, z) that lie
+  // in existing bricks (the up to 2×2×2 bricks are looked up once each).
   template <typename F>
-  static void ForEachNeighbour(std::uint64_t packed, F&& f) {
-    const VoxelKey k = Unpack(packed);
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int z = k.z + dz;
-      if (z < 0 || z > kMaxKey) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int y = k.y + dy;
-        if (y < 0 || y > kMaxKey) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int x = k.x + dx;
-          if (x < 0 || x > kMaxKey) continue;
-          f(Pack(x, y, z));
+  void ForEachNeighbourCell(int x, int y, int z, F&& f) {
+    const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, kMaxKey);
+    const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, kMaxKey);
+    const int z0 = std::max(z - 1, 0), z1 = std::min(z + 1, kMaxKey);
+    // Brick coordinate of the low end per axis; a neighbour uses brick "hi" iff its brick
+    // coordinate differs from it.
+    const int bx0 = x0 >> kXYBits, by0 = y0 >> kXYBits, bz0 = z0 >> kZBits;
+    Brick* table[2][2][2] = {};
+    for (int sz = 0; sz <= ((z1 >> kZBits) - bz0); ++sz) {
+      for (int sy = 0; sy <= ((y1 >> kXYBits) - by0); ++sy) {
+        for (int sx = 0; sx <= ((x1 >> kXYBits) - bx0); ++sx) {
+          table[sz][sy][sx] =
+              FindBrick((bx0 + sx) << kXYBits, (by0 + sy) << kXYBits, (bz0 + sz) << kZBits);
+        }
+      }
+    }
+    for (int nz = z0; nz <= z1; ++nz) {
+      const int sz = (nz >> kZBits) - bz0;
+      for (int ny = y0; ny <= y1; ++ny) {
+        const int sy = (ny >> kXYBits) - by0;
+        for (int nx = x0; nx <= x1; ++nx) {
+          Brick* b = table[sz][sy][(nx >> kXYBits) - bx0];
+          if (b != nullptr) f(b->cells[Local(nx, ny, nz)]);
         }
       }
     }
   }
 
-  bool VoxelFull(std::uint64_t packed) const {
-    const Voxel* v = voxels.Find(packed);
-    return v != nullptr && v->count >= kMaxPointsPerVoxel;
-  }
-
-  // N^D of voxel `packed` changes by delta (±1); updates S1/S2 of its occupied neighbours,
-  // creates the voxel when it becomes occupied and removes it when it becomes empty.
+  // N^D of the voxel (x, y, z) changes by delta (±1): maintains S1/S2 of its occupied
+  // neighbours, initialises the voxel's sums when it becomes occupied and clears it (and frees
+  // its brick if that empties) when it becomes empty.
   void ChangeCount(std::uint64_t packed, int delta) {
-    Voxel* self = voxels.Find(packed);
-    if (self == nullptr) {
-      Voxel fresh;
-      ForEachNeighbour(packed, [&](std::uint64_t n) {
-        if (const Voxel* v = voxels.Find(n)) {
-          fresh.s1 += v->count;
-          fresh.s2 += static_cast<std::int64_t>(v->count) * v->count;
-        }
+    const VoxelKey k = Unpack(packed);
+    const int x = k.x, y = k.y, z = k.z;
+    Brick& brick = GetOrCreateBrick(x, y, z);  // may grow `bricks`: before any Cell pointer
+    Cell& self = brick.cells[Local(x, y, z)];
+    if (self.count == 0) {
+      std::int64_t s1 = 0, s2 = 0;
+      ForEachNeighbourCell(x, y, z, [&](const Cell& c) {
+        s1 += c.count;
+        s2 += static_cast<std::int64_t>(c.count) * c.count;
       });
-      fresh.order = static_cast<std::uint32_t>(voxel_order.size());
-      self = voxels.Insert(packed, fresh).first;
-      voxel_order.push_back(packed);
-      AddToColumn(packed);
+      self.s1 = static_cast<std::int32_t>(s1);
+      self.s2 = s2;
+      ++brick.occupied;
+      ++num_voxels;
+      AddToColumn(k);
     }
-    const std::int64_t old_count = self->count;
+    const std::int64_t old_count = self.count;
     const std::int64_t new_count = old_count + delta;
     const std::int64_t ds2 = new_count * new_count - old_count * old_count;
-    ForEachNeighbour(packed, [&](std::uint64_t n) {
-      if (Voxel* v = voxels.Find(n)) {
-        v->s1 += delta;
-        v->s2 += ds2;
+    self.count = static_cast<std::int32_t>(new_count);
+    ForEachNeighbourCell(x, y, z, [&](Cell& c) {
+      if (c.count > 0) {
+        c.s1 += delta;
+        c.s2 += ds2;
       }
     });
-    self->count = static_cast<std::int32_t>(new_count);
-    if (new_count == 0) RemoveVoxel(packed, self->order);
+    if (new_count == 0) {
+      self = Cell{};
+      --num_voxels;
+      RemoveFromColumn(k);
+      if (--brick.occupied == 0) {
+        brick_index.Erase(brick.key);
+        free_bricks.push_back(static_cast<std::uint32_t>(&brick - bricks.data()));
+      }
+    }
   }
 
-  void RemoveVoxel(std::uint64_t packed, std::uint32_t order) {
-    const std::uint64_t last = voxel_order.back();
-    voxel_order[order] = last;
-    voxels.Find(last)->order = order;
-    voxel_order.pop_back();
-    RemoveFromColumn(packed);
-    voxels.Erase(packed);
-  }
-
-  void AddToColumn(std::uint64_t packed) {
-    const VoxelKey k = Unpack(packed);
+  void AddToColumn(const VoxelKey& k) {
     columns.Insert(PackColumn(k.x, k.y), {}).first->push_back(k.z);
   }
-  void RemoveFromColumn(std::uint64_t packed) {
-    const VoxelKey k = Unpack(packed);
+  void RemoveFromColumn(const VoxelKey& k) {
     const std::uint64_t column_key = PackColumn(k.x, k.y);
     std::vector<std::uint16_t>* column = columns.Find(column_key);
     auto it = std::find(column->begin(), column->end(), k.z);
@@ -184,13 +247,30 @@ struct InformationMap::Impl {
     if (column->empty()) columns.Erase(column_key);
   }
 
-  VoxelView View(std::uint64_t packed, const Voxel& v) const {
+  VoxelView View(const VoxelKey& key, const Cell& c) const {
     VoxelView view;
-    view.key = Unpack(packed);
-    view.center = CenterOf(view.key);
-    view.count = v.count;
-    view.distribution = DistributionFromSums(v.s1, v.s2);
+    view.key = key;
+    view.center = CenterOf(key);
+    view.count = c.count;
+    view.distribution = DistributionFromSums(c.s1, c.s2);
     return view;
+  }
+
+  // Calls f(key, cell) for every occupied voxel: bricks in array order, cells x-fastest.
+  template <typename F>
+  void ForEachOccupied(F&& f) const {
+    for (const Brick& b : bricks) {
+      if (b.occupied == 0) continue;
+      const VoxelKey base = Unpack(b.key);
+      for (int i = 0; i < kBrickCells; ++i) {
+        if (b.cells[i].count == 0) continue;
+        const VoxelKey key{
+            static_cast<std::uint16_t>((base.x << kXYBits) | (i & kXYMask)),
+            static_cast<std::uint16_t>((base.y << kXYBits) | ((i >> kXYBits) & kXYMask)),
+            static_cast<std::uint16_t>((base.z << kZBits) | (i >> (2 * kXYBits)))};
+        f(key, b.cells[i]);
+      }
+    }
   }
 
   // Inclusive key range [lo, hi] of the cells overlapping [c − r, c + r] on one axis.
@@ -203,8 +283,10 @@ struct InformationMap::Impl {
 
   InformationMapOptions options;
   double inverse_resolution;
-  internal::FlatHashMap<Voxel> voxels;                        // packed key → voxel
-  std::vector<std::uint64_t> voxel_order;                     // dense, insertion order
+  internal::FlatHashMap<std::uint32_t> brick_index;  // packed brick key → index in bricks
+  std::vector<Brick, internal::HugePageAllocator<Brick>> bricks;
+  std::vector<std::uint32_t> free_bricks;  // indices of released bricks (reused LIFO)
+  std::size_t num_voxels = 0;
   internal::FlatHashMap<Point> points;                        // id → point
   internal::FlatHashMap<std::vector<std::uint16_t>> columns;  // packed (x, y) → occupied z keys
 };
@@ -221,22 +303,21 @@ InformationMap& InformationMap::operator=(InformationMap&&) noexcept = default;
 InformationMap::~InformationMap() = default;
 
 Status InformationMap::Insert(PointId id, const Eigen::Vector3d& position) {
-  if (impl_->points.Find(id) != nullptr) {
-    return Status::AlreadyExists("point id " + std::to_string(id) + " is already in the map");
-  }
   const std::optional<VoxelKey> key = KeyOf(position);
   if (!key) {
     return Status::InvalidArgument("point id " + std::to_string(id) + ": position " +
                                    FormatPoint(position) +
                                    " is non-finite or outside the map's key range");
   }
-  const std::uint64_t packed = Pack(*key);
-  if (impl_->VoxelFull(packed)) {
+  if (Count(*key) >= kMaxPointsPerVoxel) {
     return Status::FailedPrecondition("point id " + std::to_string(id) + ": voxel of " +
                                       FormatPoint(position) + " already holds the maximum " +
                                       std::to_string(kMaxPointsPerVoxel) + " points");
   }
-  impl_->points.Insert(id, Impl::Point{position, packed});
+  const std::uint64_t packed = Pack(*key);
+  if (!impl_->points.Insert(id, Impl::Point{position, packed}).second) {
+    return Status::AlreadyExists("point id " + std::to_string(id) + " is already in the map");
+  }
   impl_->ChangeCount(packed, +1);
   return Status::Ok();
 }
@@ -254,7 +335,7 @@ Status InformationMap::Move(PointId id, const Eigen::Vector3d& position) {
   }
   const std::uint64_t packed = Pack(*key);
   if (packed != point->voxel) {
-    if (impl_->VoxelFull(packed)) {
+    if (Count(*key) >= kMaxPointsPerVoxel) {
       return Status::FailedPrecondition("point id " + std::to_string(id) + ": voxel of " +
                                         FormatPoint(position) + " already holds the maximum " +
                                         std::to_string(kMaxPointsPerVoxel) + " points");
@@ -280,16 +361,20 @@ Status InformationMap::Remove(PointId id) {
 }
 
 void InformationMap::Clear() {
-  impl_->voxels.Clear();
-  impl_->voxel_order.clear();
+  impl_->brick_index.Clear();
+  impl_->bricks.clear();
+  impl_->free_bricks.clear();
+  impl_->num_voxels = 0;
   impl_->points.Clear();
   impl_->columns.Clear();
 }
 
 void InformationMap::Reserve(std::size_t num_points, std::size_t num_voxels) {
   impl_->points.Reserve(num_points);
-  impl_->voxels.Reserve(num_voxels);
-  impl_->voxel_order.reserve(num_voxels);
+  // At least one brick per kBrickCells voxels; sparse maps need more and grow as usual.
+  const std::size_t num_bricks = (num_voxels + Impl::kBrickCells - 1) / Impl::kBrickCells;
+  impl_->brick_index.Reserve(num_bricks);
+  impl_->bricks.reserve(num_bricks);
 }
 
 const InformationMapOptions& InformationMap::options() const {
@@ -302,7 +387,7 @@ std::size_t InformationMap::num_points() const {
   return impl_->points.size();
 }
 std::size_t InformationMap::num_voxels() const {
-  return impl_->voxel_order.size();
+  return impl_->num_voxels;
 }
 
 std::optional<VoxelKey> InformationMap::KeyOf(const Eigen::Vector3d& p) const {
@@ -320,13 +405,13 @@ std::optional<Eigen::Vector3d> InformationMap::PointPosition(PointId id) const {
 }
 
 int InformationMap::Count(const VoxelKey& key) const {
-  const Impl::Voxel* v = impl_->voxels.Find(Pack(key));
-  return v == nullptr ? 0 : v->count;
+  const Impl::Cell* c = impl_->FindCell(key);
+  return c == nullptr ? 0 : c->count;
 }
 
 double InformationMap::Distribution(const VoxelKey& key) const {
-  const Impl::Voxel* v = impl_->voxels.Find(Pack(key));
-  return v == nullptr ? 0.0 : DistributionFromSums(v->s1, v->s2);
+  const Impl::Cell* c = impl_->FindCell(key);
+  return c == nullptr ? 0.0 : DistributionFromSums(c->s1, c->s2);
 }
 
 double InformationMap::Fisher(const Eigen::Vector3d& camera, const VoxelKey& key) const {
@@ -334,9 +419,9 @@ double InformationMap::Fisher(const Eigen::Vector3d& camera, const VoxelKey& key
 }
 
 double InformationMap::Weighted(const Eigen::Vector3d& camera, const VoxelKey& key) const {
-  const Impl::Voxel* v = impl_->voxels.Find(Pack(key));
-  if (v == nullptr) return 0.0;
-  return DistributionFromSums(v->s1, v->s2) *
+  const Impl::Cell* c = impl_->FindCell(key);
+  if (c == nullptr) return 0.0;
+  return DistributionFromSums(c->s1, c->s2) *
          FisherInformation(impl_->options.fisher, camera, impl_->CenterOf(key));
 }
 
@@ -357,34 +442,46 @@ void InformationMap::ForEachVoxelWithin(const Eigen::Vector3d& center, double ra
                                         const std::function<void(const VoxelView&)>& f) const {
   if (!center.allFinite() || !std::isfinite(radius) || radius < 0.0) return;
   const double r2 = radius * radius;
+  auto visit = [&](const VoxelKey& key, const Impl::Cell& c) {
+    const Eigen::Vector3d p = impl_->CenterOf(key);
+    if ((p - center).squaredNorm() <= r2) f(impl_->View(key, c));
+  };
   const auto [x0, x1] = impl_->KeyRange(center.x(), radius);
   const auto [y0, y1] = impl_->KeyRange(center.y(), radius);
   const auto [z0, z1] = impl_->KeyRange(center.z(), radius);
   const double box_cells = double(x1 - x0 + 1) * double(y1 - y0 + 1) * double(z1 - z0 + 1);
-  if (box_cells > static_cast<double>(impl_->voxel_order.size())) {
-    for (std::uint64_t packed : impl_->voxel_order) {
-      const Impl::Voxel& v = *impl_->voxels.Find(packed);
-      const VoxelView view = impl_->View(packed, v);
-      if ((view.center - center).squaredNorm() <= r2) f(view);
-    }
+  if (box_cells > static_cast<double>(impl_->num_voxels)) {
+    impl_->ForEachOccupied(visit);
     return;
   }
-  for (int z = z0; z <= z1; ++z) {
-    for (int y = y0; y <= y1; ++y) {
-      for (int x = x0; x <= x1; ++x) {
-        const std::uint64_t packed = Pack(x, y, z);
-        const Impl::Voxel* v = impl_->voxels.Find(packed);
-        if (v == nullptr) continue;
-        const Eigen::Vector3d c = impl_->CenterOf(Unpack(packed));
-        if ((c - center).squaredNorm() <= r2) f(impl_->View(packed, *v));
+  constexpr int kXY = Impl::kXYBits, kZ = Impl::kZBits;
+  // Bricks overlapping the box (each looked up once), then their cells inside the box.
+  for (int bz = z0 >> kZ; bz <= z1 >> kZ; ++bz) {
+    for (int by = y0 >> kXY; by <= y1 >> kXY; ++by) {
+      for (int bx = x0 >> kXY; bx <= x1 >> kXY; ++bx) {
+        const Impl::Brick* b = impl_->FindBrick(bx << kXY, by << kXY, bz << kZ);
+        if (b == nullptr) continue;
+        const int cz0 = std::max(z0, bz << kZ), cz1 = std::min(z1, (bz << kZ) | Impl::kZMask);
+        const int cy0 = std::max(y0, by << kXY), cy1 = std::min(y1, (by << kXY) | Impl::kXYMask);
+        const int cx0 = std::max(x0, bx << kXY), cx1 = std::min(x1, (bx << kXY) | Impl::kXYMask);
+        for (int z = cz0; z <= cz1; ++z) {
+          for (int y = cy0; y <= cy1; ++y) {
+            for (int x = cx0; x <= cx1; ++x) {
+              const Impl::Cell& c = b->cells[Impl::Local(x, y, z)];
+              if (c.count == 0) continue;
+              visit(VoxelKey{static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y),
+                             static_cast<std::uint16_t>(z)},
+                    c);
+            }
+          }
+        }
       }
     }
   }
 }
 
 void InformationMap::ForEachVoxel(const std::function<void(const VoxelView&)>& f) const {
-  for (std::uint64_t packed : impl_->voxel_order)
-    f(impl_->View(packed, *impl_->voxels.Find(packed)));
+  impl_->ForEachOccupied([&](const VoxelKey& key, const Impl::Cell& c) { f(impl_->View(key, c)); });
 }
 
 std::optional<double> InformationMap::SurfaceHeight(double x, double y, double radius) const {
@@ -402,11 +499,8 @@ std::optional<double> InformationMap::SurfaceHeight(double x, double y, double r
   const auto [x0, x1] = impl_->KeyRange(x, radius);
   const auto [y0, y1] = impl_->KeyRange(y, radius);
   const double box_columns = double(x1 - x0 + 1) * double(y1 - y0 + 1);
-  if (box_columns > static_cast<double>(impl_->voxel_order.size())) {
-    for (std::uint64_t packed : impl_->voxel_order) {
-      const VoxelKey k = Unpack(packed);
-      consider(k.x, k.y, k.z);
-    }
+  if (box_columns > static_cast<double>(impl_->num_voxels)) {
+    impl_->ForEachOccupied([&](const VoxelKey& k, const Impl::Cell&) { consider(k.x, k.y, k.z); });
   } else {
     for (int ky = y0; ky <= y1; ++ky) {
       for (int kx = x0; kx <= x1; ++kx) {

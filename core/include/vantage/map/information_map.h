@@ -14,7 +14,8 @@
 //  * Fused (Eq. 9): I(χ, p_i) = I_i^D · I_i^F(χ, p_i).
 //
 // Points have stable ids (SLAM map-point ids). Insert/Move/Remove are O(1) amortised in the
-// map size: they touch only the affected voxel and its 26 neighbours.
+// map size: they touch only the affected voxel and its 26 neighbours (at most 8 storage bricks).
+// Queries (Count, Distribution, Fisher, Weighted) are O(1): one hash lookup and arithmetic.
 //
 // Usage:
 //   vantage::InformationMapOptions opt;            // resolution 0.4 m, T-opt, isotropic noise
@@ -121,14 +122,15 @@ class InformationMap {
 
   // Calls f for every occupied voxel whose centre lies within `radius` of `center`
   // (S_np of Eq. 12). Cost proportional to min(voxels in the ball's bounding box, occupied
-  // voxels). Order: deterministic for a given sequence of updates (box order, or insertion
-  // order when the box has more cells than the map has voxels). Nothing for a non-finite
-  // center or a negative / non-finite radius.
+  // voxels). Order: deterministic for a given sequence of updates (bricks of the box z, y, x
+  // then cells z, y, x; ForEachVoxel order when the box has more cells than the map has
+  // voxels). Nothing for a non-finite center or a negative / non-finite radius.
   void ForEachVoxelWithin(const Eigen::Vector3d& center, double radius,
                           const std::function<void(const VoxelView&)>& f) const;
   // Calls f for every occupied voxel (order unspecified but deterministic for a given
-  // sequence of updates). Implementation: voxels are kept in a dense insertion-ordered list
-  // and a voxel that becomes empty is swap-removed (the last voxel takes its place).
+  // sequence of updates). Implementation: voxels are stored in bricks of 8×8×2 cells; the
+  // order is brick-array order (bricks are appended when first occupied and a released brick's
+  // slot is reused last-in-first-out), cells x-fastest within a brick.
   void ForEachVoxel(const std::function<void(const VoxelView&)>& f) const;
 
   // Highest occupied voxel-centre z within horizontal distance `radius` of (x, y); nullopt if

@@ -1,0 +1,218 @@
+// `vantage map-stats`: builds an information map (paper Sec. III) from a generated point set
+// and prints its statistics; optionally writes the layers as .ot heat maps and CSV.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "vantage/experiments/point_cloud_generator.h"
+#include "vantage/map/information_map.h"
+#include "vantage/map/map_export.h"
+
+namespace vantage::cli {
+namespace {
+
+// Exit codes of this command.
+constexpr int kExitOk = 0;
+constexpr int kExitRuntimeError = 1;
+constexpr int kExitBadArgument = 2;
+
+struct MapStatsArgs {
+  std::size_t points = PointCloudGeneratorOptions{}.num_points;
+  std::uint64_t seed = PointCloudGeneratorOptions{}.seed;
+  double resolution = InformationMapOptions{}.resolution;
+  // Default camera: above the plane's centre at a gimbal height of 1.5 m.
+  std::string camera = "0,0,1.5";
+  std::string criterion = FisherCriterionName(FisherOptions{}.criterion);
+  std::string block = FisherBlockName(FisherOptions{}.block);
+  std::string model = MeasurementModelName(FisherOptions{}.model);
+  std::string export_dir;
+};
+
+bool ParseVector3(const std::string& text, Eigen::Vector3d* out) {
+  std::istringstream in(text);
+  for (int i = 0; i < 3; ++i) {
+    std::string field;
+    if (!std::getline(in, field, ',')) return false;
+    try {
+      std::size_t used = 0;
+      (*out)[i] = std::stod(field, &used);
+      if (used != field.size()) return false;
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  std::string rest;
+  return !std::getline(in, rest) && out->allFinite();
+}
+
+struct Summary {
+  double min = std::numeric_limits<double>::infinity();
+  double max = -std::numeric_limits<double>::infinity();
+  double sum = 0.0;
+  std::size_t n = 0;
+  void Add(double v) {
+    min = std::min(min, v);
+    max = std::max(max, v);
+    sum += v;
+    ++n;
+  }
+  double mean() const { return n == 0 ? 0.0 : sum / static_cast<double>(n); }
+};
+
+// Value at quantile q of sorted values (nearest rank).
+int Quantile(const std::vector<int>& sorted, double q) {
+  if (sorted.empty()) return 0;
+  const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
+  return sorted[std::clamp<std::size_t>(i, 1, sorted.size()) - 1];
+}
+
+int RunMapStats(const MapStatsArgs& args) {
+  Eigen::Vector3d camera;
+  if (!ParseVector3(args.camera, &camera)) {
+    std::cerr << "map-stats: --camera expects three finite numbers x,y,z (got '" << args.camera
+              << "')\n";
+    return kExitBadArgument;
+  }
+  InformationMapOptions map_options;
+  map_options.resolution = args.resolution;
+  const auto criterion = FisherCriterionFromName(args.criterion);
+  const auto block = FisherBlockFromName(args.block);
+  const auto model = MeasurementModelFromName(args.model);
+  if (!criterion || !block || !model) {
+    std::cerr << "map-stats: unknown --criterion/--block/--model value\n";
+    return kExitBadArgument;
+  }
+  map_options.fisher.criterion = *criterion;
+  map_options.fisher.block = *block;
+  map_options.fisher.model = *model;
+
+  PointCloudGeneratorOptions generator;
+  generator.num_points = args.points;
+  generator.seed = args.seed;
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  StatusOr<std::vector<GeneratedPoint>> points = GeneratePointCloud(generator);
+  if (!points.ok()) {
+    std::cerr << "map-stats: " << points.status().ToString() << "\n";
+    return kExitRuntimeError;
+  }
+  StatusOr<InformationMap> created = InformationMap::Create(map_options);
+  if (!created.ok()) {
+    std::cerr << "map-stats: " << created.status().ToString() << "\n";
+    return kExitBadArgument;
+  }
+  InformationMap& map = *created;
+  const auto t1 = Clock::now();
+  for (std::size_t i = 0; i < points->size(); ++i) {
+    const Status s = map.Insert(i, (*points)[i].position);
+    if (!s.ok()) {
+      std::cerr << "map-stats: " << s.ToString() << "\n";
+      return kExitRuntimeError;
+    }
+  }
+  const auto t2 = Clock::now();
+  const double generate_s = std::chrono::duration<double>(t1 - t0).count();
+  const double insert_s = std::chrono::duration<double>(t2 - t1).count();
+
+  std::size_t per_region[3] = {0, 0, 0};
+  for (const GeneratedPoint& p : *points) ++per_region[static_cast<int>(p.region)];
+
+  std::vector<int> counts;
+  counts.reserve(map.num_voxels());
+  Summary fisher, distribution, weighted;
+  map.ForEachVoxel([&](const VoxelView& v) {
+    counts.push_back(v.count);
+    fisher.Add(map.Fisher(camera, v.key));
+    distribution.Add(v.distribution);
+    weighted.Add(map.Weighted(camera, v.key));
+  });
+  std::sort(counts.begin(), counts.end());
+
+  std::cout << std::setprecision(6);
+  std::cout << "information map (paper Sec. III)\n"
+            << "  seed " << args.seed << ", resolution " << map.resolution() << " m, Fisher "
+            << MeasurementModelName(*model) << "/" << FisherCriterionName(*criterion) << "/"
+            << FisherBlockName(*block) << ", camera (" << camera.x() << ", " << camera.y() << ", "
+            << camera.z() << ")\n"
+            << "  points          " << map.num_points() << " (grass " << per_region[0]
+            << ", textureless " << per_region[1] << ", clusters " << per_region[2] << ")\n"
+            << "  voxels          " << map.num_voxels() << "\n"
+            << "  points/voxel    min " << Quantile(counts, 0.0) << "  p10 "
+            << Quantile(counts, 0.1) << "  median " << Quantile(counts, 0.5) << "  p90 "
+            << Quantile(counts, 0.9) << "  max " << Quantile(counts, 1.0) << "  mean "
+            << (counts.empty() ? 0.0 : double(map.num_points()) / double(counts.size())) << "\n";
+  auto print = [](const char* name, const Summary& s) {
+    std::cout << "  " << std::left << std::setw(16) << name << std::right << "min " << s.min
+              << "  mean " << s.mean() << "  max " << s.max << "\n";
+  };
+  if (!counts.empty()) {
+    print("I^F (Eq. 5)", fisher);
+    print("I^D (Eq. 8)", distribution);
+    print("I (Eq. 9)", weighted);
+  }
+  std::cout << "  generation      " << generate_s * 1e3 << " ms\n"
+            << "  insertion       " << insert_s * 1e3 << " ms ("
+            << (insert_s > 0 ? double(map.num_points()) / insert_s / 1e6 : 0.0) << " M points/s)\n";
+
+  if (!args.export_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(args.export_dir, ec);
+    if (ec) {
+      std::cerr << "map-stats: cannot create export directory '" << args.export_dir
+                << "': " << ec.message() << "\n";
+      return kExitRuntimeError;
+    }
+    for (InformationLayer layer : {InformationLayer::kFisher, InformationLayer::kDistribution,
+                                   InformationLayer::kWeighted}) {
+      const std::string path = (std::filesystem::path(args.export_dir) /
+                                (std::string(InformationLayerName(layer)) + ".ot"))
+                                   .string();
+      LayerExportSummary summary;
+      const Status s = WriteLayerOcTree(map, layer, camera, path, &summary);
+      if (!s.ok()) {
+        std::cerr << "map-stats: " << s.ToString() << "\n";
+        return kExitRuntimeError;
+      }
+      std::cout << "  wrote " << path << " (blue " << summary.min_value << " .. red "
+                << summary.max_value << ")\n";
+    }
+    const std::string csv = (std::filesystem::path(args.export_dir) / "layers.csv").string();
+    const Status s = WriteLayersCsv(map, camera, csv);
+    if (!s.ok()) {
+      std::cerr << "map-stats: " << s.ToString() << "\n";
+      return kExitRuntimeError;
+    }
+    std::cout << "  wrote " << csv << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterMapStatsCommand(CLI::App& app, ExitCode& exit_code) {
+  CLI::App* cmd = app.add_subcommand(
+      "map-stats", "Build an information map from a generated point set and print its statistics");
+  auto args = std::make_shared<MapStatsArgs>();
+  cmd->add_option("--points", args->points, "Number of generated points")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Generator seed")->capture_default_str();
+  cmd->add_option("--resolution", args->resolution, "Voxel edge length [m] (Table I: 0.4)")
+      ->capture_default_str();
+  cmd->add_option("--camera", args->camera, "Camera position x,y,z [m]")->capture_default_str();
+  cmd->add_option("--criterion", args->criterion, "Fisher criterion: trace|logdet|min_eigenvalue")
+      ->capture_default_str();
+  cmd->add_option("--block", args->block, "FIM block: full|position")->capture_default_str();
+  cmd->add_option("--model", args->model, "Measurement model: bearing|rgbd")->capture_default_str();
+  cmd->add_option("--export-dir", args->export_dir,
+                  "Write fisher.ot, distribution.ot, weighted.ot and layers.csv here");
+  cmd->callback([args, &exit_code] { exit_code.value = RunMapStats(*args); });
+}
+
+}  // namespace vantage::cli
