@@ -2,3 +2,7 @@
 vantage_add_test(vantage_map_tests
   SOURCES fisher_test.cpp information_map_test.cpp map_export_test.cpp
   LIBS vantage::core octomap octomath)
+# The synthetic point sets the map demos and benchmarks use (vantage::experiments).
+vantage_add_test(vantage_map_generator_tests
+  SOURCES point_cloud_generator_test.cpp
+  LIBS vantage::experiments)

@@ -164,11 +164,15 @@ TEST(InformationMap, UniformBlockHasZeroStd) {
   EXPECT_NEAR(map.Distribution(*map.KeyOf({1.5, 1.5, 1.5})), 4.0, 1e-12);
 }
 
-TEST(InformationMap, RandomUpdatesMatchBruteForce) {
+// Spread 2 m: dense, many points per voxel and many brick-boundary crossings; spread 20 m:
+// sparse, so storage bricks empty and are released and reused often.
+class RandomUpdates : public ::testing::TestWithParam<double> {};
+
+TEST_P(RandomUpdates, MatchBruteForce) {
   InformationMap map = MakeMap(0.4);
   BruteForceMap reference(0.4);
   std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  std::uniform_real_distribution<double> u(-GetParam(), GetParam());
   std::uniform_int_distribution<int> op(0, 9);
   std::vector<PointId> live;
   PointId next_id = 1000;
@@ -200,6 +204,7 @@ TEST(InformationMap, RandomUpdatesMatchBruteForce) {
   EXPECT_EQ(map.num_points(), 0u);
   EXPECT_EQ(map.num_voxels(), 0u);
 }
+INSTANTIATE_TEST_SUITE_P(InformationMap, RandomUpdates, ::testing::Values(2.0, 20.0));
 
 TEST(InformationMap, SmallMovesWithinAVoxelKeepCounts) {
   InformationMap map = MakeMap(0.4);
