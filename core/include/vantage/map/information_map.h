@@ -16,6 +16,9 @@
 // Points have stable ids (SLAM map-point ids). Insert/Move/Remove are O(1) amortised in the
 // map size: they touch only the affected voxel and its 26 neighbours (at most 8 storage bricks).
 // Queries (Count, Distribution, Fisher, Weighted) are O(1): one hash lookup and arithmetic.
+// Const member functions keep no mutable state and may run concurrently; updates need
+// exclusive access. A moved-from map may only be assigned to or destroyed.
+// Details, modelling choices and defaults: docs/information_map.md.
 //
 // Usage:
 //   vantage::InformationMapOptions opt;            // resolution 0.4 m, T-opt, isotropic noise
