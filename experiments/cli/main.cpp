@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   vantage::cli::ExitCode exit_code;
   vantage::cli::RegisterVersionCommand(app, exit_code);
   vantage::cli::RegisterTableCommand(app, exit_code);
+  vantage::cli::RegisterMapStatsCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

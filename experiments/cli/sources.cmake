@@ -1,2 +1,3 @@
 # One file per CLI subcommand: target_sources(vantage PRIVATE cli/<name>_command.cpp).
 target_sources(vantage PRIVATE cli/table_command.cpp)
+target_sources(vantage PRIVATE cli/map_command.cpp)

@@ -1,0 +1,8 @@
+# Map module tests (paper Sec. III). OctoMap is linked to check the key layout and the .ot export.
+vantage_add_test(vantage_map_tests
+  SOURCES fisher_test.cpp information_map_test.cpp map_export_test.cpp
+  LIBS vantage::core octomap octomath)
+# The synthetic point sets the map demos and benchmarks use (vantage::experiments).
+vantage_add_test(vantage_map_generator_tests
+  SOURCES point_cloud_generator_test.cpp
+  LIBS vantage::experiments)
