@@ -1,1 +1,8 @@
-# Sources of the metrics module (added by that module's work).
+# Sources of the metrics module: trajectory I/O, association, alignment, APE/RPE (evo-equivalent).
+target_sources(vantage_core PRIVATE
+  alignment.cpp
+  association.cpp
+  evaluation.cpp
+  pose_error.cpp
+  trajectory.cpp
+  trajectory_io.cpp)
