@@ -13,5 +13,7 @@ struct ExitCode {
 };
 
 void RegisterVersionCommand(CLI::App& app, ExitCode& exit_code);
+void RegisterApeCommand(CLI::App& app, ExitCode& exit_code);  // metrics_command.cpp
+void RegisterRpeCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace vantage::cli

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   vantage::cli::ExitCode exit_code;
   vantage::cli::RegisterVersionCommand(app, exit_code);
+  vantage::cli::RegisterApeCommand(app, exit_code);
+  vantage::cli::RegisterRpeCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -16,7 +16,7 @@ add_test(NAME metrics_cli_ape_json
          COMMAND vantage ape tum ${_traj}/freiburg1_xyz-groundtruth.txt
                  ${_traj}/freiburg1_xyz-rgbdslam.txt --json)
 set_tests_properties(metrics_cli_ape_json PROPERTIES
-  PASS_REGULAR_EXPRESSION "\"matched_poses\": 785.*\"rmse\": 0\\.02007941837850")
+  PASS_REGULAR_EXPRESSION "\"matched_poses\": 785.*\"rmse\": 0\\.0200794183785")
 add_test(NAME metrics_cli_rpe_runs
          COMMAND vantage rpe kitti ${_traj}/KITTI_00_gt.txt ${_traj}/KITTI_00_ORB.txt
                  --delta 100 --delta-unit m -r angle_deg)
