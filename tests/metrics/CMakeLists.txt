@@ -24,3 +24,11 @@ set_tests_properties(metrics_cli_rpe_runs PROPERTIES PASS_REGULAR_EXPRESSION "rm
 add_test(NAME metrics_cli_bad_input_fails
          COMMAND vantage ape kitti ${_traj}/KITTI_00_gt.txt ${_traj}/no_such_file.txt)
 set_tests_properties(metrics_cli_bad_input_fails PROPERTIES WILL_FAIL TRUE)
+add_test(NAME metrics_cli_bad_input_message
+         COMMAND vantage ape kitti ${_traj}/KITTI_00_gt.txt ${_traj}/no_such_file.txt)
+set_tests_properties(metrics_cli_bad_input_message PROPERTIES
+  PASS_REGULAR_EXPRESSION "vantage ape: error: [^\n]*no_such_file\\.txt: no such file")
+add_test(NAME metrics_cli_malformed_line_message
+         COMMAND vantage ape tum ${_traj}/freiburg1_xyz-groundtruth.txt ${_traj}/KITTI_00_gt.txt)
+set_tests_properties(metrics_cli_malformed_line_message PROPERTIES
+  PASS_REGULAR_EXPRESSION "KITTI_00_gt\\.txt:1: expected 8 values")

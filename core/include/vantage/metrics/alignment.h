@@ -17,7 +17,8 @@
 //   kSim3      -a -s   Umeyama with scale
 //   kScaleOnly -s      only the Umeyama scale c is applied (R, t of the fit are discarded)
 //   align_origin       T ← T_ref,0 · T_est,0⁻¹ · T for every estimate pose (after kScaleOnly if
-//                      both are given; not combinable with kSe3 / kSim3, as in evo ≥ 1.30)
+//                      both are given; not combinable with kSe3 / kSim3: current evo raises
+//                      "align and align_origin can't be used simultaneously")
 // n_to_align > 0 fits on the first n associated poses only (all when n ≥ size, as Python
 // slicing does); the result is applied to every pose.
 //
