@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -72,6 +73,45 @@ TEST(EvoReference, Freiburg1XyzTranslationApeSe3Aligned) {
       ev->result.stats,
       {0.013470088849733684, 0.012024498709110232, 0.011183186775061124, 0.006070809205890603,
        0.0009550461813177855, 0.03475954589500919, 0.14243298549147998});
+}
+
+// evo's APE error pose is relative_se3(P_est, P_ref) = P_est⁻¹ P_ref, ours P_ref⁻¹ P_est: the
+// errors agree for every relation (checked on the real SE(3)-aligned fr1/xyz pair, with evo's
+// direction and evo's acos-of-trace angle written out here independently).
+TEST(Ape, ErrorsEqualEvosDirectionOnRealData) {
+  StatusOr<Evaluation> ev = Freiburg1XyzApe(AlignmentType::kSe3);
+  ASSERT_TRUE(ev.ok());
+  const StampedTrajectory& ref = ev->ref;
+  const StampedTrajectory& est = ev->est_aligned;
+  for (const PoseRelation r : {PoseRelation::kRotationPart, PoseRelation::kFullTransformation,
+                               PoseRelation::kRotationAngleRad, PoseRelation::kRotationAngleDeg}) {
+    StatusOr<PoseErrorResult> ape = ComputeApe(ref, est, r);
+    ASSERT_TRUE(ape.ok());
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      const Eigen::Matrix4d e = est.poses[i].matrix().inverse() * ref.poses[i].matrix();
+      const Eigen::Matrix3d rot = e.topLeftCorner<3, 3>();
+      const double angle = std::acos(std::clamp((rot.trace() - 1.0) / 2.0, -1.0, 1.0));
+      double expected = 0.0;
+      double tolerance = 1e-12;
+      switch (r) {
+        case PoseRelation::kRotationPart:
+          expected = (rot - Eigen::Matrix3d::Identity()).norm();
+          break;
+        case PoseRelation::kFullTransformation:
+          expected = (e - Eigen::Matrix4d::Identity()).norm();
+          break;
+        case PoseRelation::kRotationAngleRad:
+          expected = angle;
+          tolerance = 1e-7;  // acos loses ~sqrt(eps) near 0 (why evo moved to rotvec)
+          break;
+        default:
+          expected = angle * 180.0 / std::numbers::pi;
+          tolerance = 1e-5;
+          break;
+      }
+      ASSERT_NEAR(ape->errors[i], expected, tolerance) << PoseRelationName(r) << " pose " << i;
+    }
+  }
 }
 
 TEST(Statistics, ClosedForms) {
