@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   vantage::cli::RegisterVersionCommand(app, exit_code);
   vantage::cli::RegisterTableCommand(app, exit_code);
   vantage::cli::RegisterMapStatsCommand(app, exit_code);
+  vantage::cli::RegisterApeCommand(app, exit_code);
+  vantage::cli::RegisterRpeCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
