@@ -1,0 +1,187 @@
+#include "vantage/solvers/ceres_trust_region.h"
+
+#include <ceres/cost_function.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include "param_reader.h"
+#include "solve_common.h"
+
+namespace vantage {
+namespace {
+
+// One CostTerm's residual form as a Ceres cost function.
+class ResidualAdapter final : public ceres::CostFunction {
+ public:
+  explicit ResidualAdapter(const CostTerm* term) : term_(term) {
+    set_num_residuals(term->NumResiduals());
+    for (int size : term->BlockSizes()) mutable_parameter_block_sizes()->push_back(size);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    bool ok = false;
+    try {
+      ok = term_->EvaluateResiduals(parameters, residuals, jacobians);
+    } catch (...) {
+      ok = false;
+    }
+    if (!ok) return false;
+    const int m = num_residuals();
+    for (int i = 0; i < m; ++i) {
+      if (!std::isfinite(residuals[i])) return false;
+    }
+    if (jacobians != nullptr) {
+      const std::vector<int32_t>& sizes = parameter_block_sizes();
+      for (size_t k = 0; k < sizes.size(); ++k) {
+        if (jacobians[k] == nullptr) continue;
+        for (int j = 0; j < m * sizes[k]; ++j) {
+          if (!std::isfinite(jacobians[k][j])) return false;
+        }
+      }
+    }
+    return true;
+  }
+
+ private:
+  const CostTerm* term_;
+};
+
+ceres::Solver::Options ToCeres(const CeresTrustRegionSolver::Options& o) {
+  ceres::Solver::Options c;
+  c.minimizer_type = ceres::TRUST_REGION;
+  c.trust_region_strategy_type =
+      o.trust_region == "dogleg" ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
+  c.dogleg_type = o.dogleg_type == "subspace" ? ceres::SUBSPACE_DOGLEG : ceres::TRADITIONAL_DOGLEG;
+  c.linear_solver_type =
+      o.linear_solver == "dense_normal_cholesky" ? ceres::DENSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
+  c.max_num_iterations = o.max_iterations;
+  c.function_tolerance = o.function_tolerance;
+  c.gradient_tolerance = o.gradient_tolerance;
+  c.parameter_tolerance = o.parameter_tolerance;
+  c.num_threads = 1;
+  c.logging_type = ceres::SILENT;
+  c.minimizer_progress_to_stdout = false;
+  return c;
+}
+
+// Why the graph cannot be posed as a Ceres least-squares problem ("" if it can).
+std::string Unsupported(const CostGraph& graph) {
+  if (!graph.constraints().empty()) return "ceres-lm does not support inequality constraints";
+  if (graph.terms().empty()) return "the graph has no cost terms";
+  for (const CostGraph::TermEntry& e : graph.terms()) {
+    const std::string name = e.term->Name();
+    if (e.term->least_squares_form() == CostTerm::LeastSquaresForm::kNone) {
+      return "term '" + name + "' has no least-squares form (ceres-lm needs one per term)";
+    }
+    if (e.term->NumResiduals() < 1) return "term '" + name + "' declares no residuals";
+    if (std::set<int>(e.blocks.begin(), e.blocks.end()).size() != e.blocks.size()) {
+      return "term '" + name + "' reads a parameter block twice";
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+bool CeresTrustRegionSolver::Options::IsValid(std::string* error) const {
+  if (max_iterations < 1) {
+    *error = "max_iterations must be >= 1";
+    return false;
+  }
+  if (!(function_tolerance >= 0.0) || !(gradient_tolerance >= 0.0) ||
+      !(parameter_tolerance >= 0.0)) {
+    *error = "function_tolerance, gradient_tolerance and parameter_tolerance must be >= 0";
+    return false;
+  }
+  std::string ceres_error;
+  if (!ToCeres(*this).IsValid(&ceres_error)) {
+    *error = "invalid Ceres configuration: " + ceres_error;
+    return false;
+  }
+  return true;
+}
+
+StatusOr<CeresTrustRegionSolver::Options> CeresTrustRegionSolver::Options::FromParams(
+    const SolverParams& params) {
+  Options o;
+  internal::ParamReader r("ceres-lm", params);
+  VANTAGE_RETURN_IF_ERROR(r.ReadChoice("trust_region", {"lm", "dogleg"}, &o.trust_region));
+  VANTAGE_RETURN_IF_ERROR(
+      r.ReadChoice("dogleg_type", {"traditional", "subspace"}, &o.dogleg_type));
+  VANTAGE_RETURN_IF_ERROR(r.ReadChoice("linear_solver", {"dense_qr", "dense_normal_cholesky"},
+                                       &o.linear_solver));
+  VANTAGE_RETURN_IF_ERROR(r.Read("max_iterations", &o.max_iterations));
+  VANTAGE_RETURN_IF_ERROR(r.Read("function_tolerance", &o.function_tolerance));
+  VANTAGE_RETURN_IF_ERROR(r.Read("gradient_tolerance", &o.gradient_tolerance));
+  VANTAGE_RETURN_IF_ERROR(r.Read("parameter_tolerance", &o.parameter_tolerance));
+  VANTAGE_RETURN_IF_ERROR(r.Finish());
+  std::string error;
+  if (!o.IsValid(&error)) return r.Invalid(error);
+  return o;
+}
+
+StatusOr<std::unique_ptr<Solver>> CeresTrustRegionSolver::Create(const SolverParams& params) {
+  StatusOr<Options> o = Options::FromParams(params);
+  if (!o.ok()) return o.status();
+  return std::unique_ptr<Solver>(std::make_unique<CeresTrustRegionSolver>(*o));
+}
+
+SolverSummary CeresTrustRegionSolver::Solve(const CostGraph& graph, std::span<double> x) const {
+  if (const std::string why = Unsupported(graph); !why.empty()) {
+    return internal::RejectProblem(Name(), graph, x, why);
+  }
+  const ceres::Solver::Options ceres_options = ToCeres(options_);
+  return internal::RunSolve(
+      Name(), graph, x,
+      [&graph, &ceres_options](internal::TrackedObjective& /*objective*/, std::span<double> xk) {
+        ceres::Problem problem;
+        for (const CostGraph::TermEntry& e : graph.terms()) {
+          std::vector<double*> blocks;
+          for (int b : e.blocks) blocks.push_back(xk.data() + graph.block(b).offset);
+          problem.AddResidualBlock(new ResidualAdapter(e.term.get()), nullptr, blocks);
+        }
+        const std::vector<double>& lo = graph.lower_bounds();
+        const std::vector<double>& hi = graph.upper_bounds();
+        for (int b = 0; b < graph.num_blocks(); ++b) {
+          const CostGraph::BlockInfo& info = graph.block(b);
+          double* block = xk.data() + info.offset;
+          if (!problem.HasParameterBlock(block)) continue;  // read by no term
+          for (int j = 0; j < info.size; ++j) {
+            const size_t i = static_cast<size_t>(info.offset + j);
+            if (std::isfinite(lo[i])) problem.SetParameterLowerBound(block, j, lo[i]);
+            if (std::isfinite(hi[i])) problem.SetParameterUpperBound(block, j, hi[i]);
+          }
+        }
+        ceres::Solver::Summary summary;
+        ceres::Solve(ceres_options, &problem, &summary);
+
+        internal::SolveOutcome out;
+        out.message = summary.message;
+        out.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+        out.extra_evaluations = summary.num_residual_evaluations;
+        switch (summary.termination_type) {
+          case ceres::CONVERGENCE:
+            out.termination = TerminationType::kConverged;
+            break;
+          case ceres::NO_CONVERGENCE:
+            out.termination = TerminationType::kMaxIterations;
+            break;
+          case ceres::USER_FAILURE:
+            out.termination = TerminationType::kNumericalFailure;
+            break;
+          default:
+            // FAILURE: residuals or Jacobians failed to evaluate at the start, or the linear
+            // solver broke down.
+            out.termination = TerminationType::kNumericalFailure;
+            break;
+        }
+        return out;
+      });
+}
+
+}  // namespace vantage

@@ -1,0 +1,289 @@
+#include "vantage/solvers/nlopt_solver.h"
+
+#include <nlopt.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "param_reader.h"
+#include "solve_common.h"
+
+namespace vantage {
+namespace {
+
+std::optional<nlopt_algorithm> AlgorithmFromName(const std::string& name) {
+  for (int a = 0; a < NLOPT_NUM_ALGORITHMS; ++a) {
+    const char* s = nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(a));
+    if (s != nullptr && name == s) return static_cast<nlopt_algorithm>(a);
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> AlgorithmNameList() {
+  std::vector<std::string> names;
+  for (int a = 0; a < NLOPT_NUM_ALGORITHMS; ++a) {
+    const char* s = nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(a));
+    if (s != nullptr) names.emplace_back(s);
+  }
+  return names;
+}
+
+std::string AlgorithmNames() {
+  std::string list;
+  for (const std::string& name : AlgorithmNameList()) list += (list.empty() ? "" : ", ") + name;
+  return list;
+}
+
+bool NeedsLocalOptimizer(const std::string& name) {
+  return name.find("AUGLAG") != std::string::npos || name.find("MLSL") != std::string::npos;
+}
+
+bool IsGlobal(const std::string& name) { return !name.empty() && name[0] == 'G'; }
+
+struct OptDeleter {
+  void operator()(nlopt_opt opt) const { nlopt_destroy(opt); }
+};
+using OptPtr = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, OptDeleter>;
+
+struct CallbackContext {
+  internal::TrackedObjective* objective = nullptr;
+  const CostGraph* graph = nullptr;
+  nlopt_opt opt = nullptr;
+  bool failed = false;
+  std::string failure;
+};
+
+struct ConstraintContext {
+  CallbackContext* shared = nullptr;
+  int index = 0;
+};
+
+void Fail(CallbackContext* c, std::string why) {
+  if (!c->failed) c->failure = std::move(why);
+  c->failed = true;
+  nlopt_force_stop(c->opt);
+}
+
+double ObjectiveCallback(unsigned n, const double* x, double* grad, void* data) {
+  auto* c = static_cast<CallbackContext*>(data);
+  double f = HUGE_VAL;
+  try {
+    std::span<double> g = grad != nullptr ? std::span<double>(grad, n) : std::span<double>();
+    if (!c->objective->Evaluate(std::span<const double>(x, n), &f, g)) {
+      Fail(c, "the objective cannot be evaluated at a point NLopt requested");
+      return HUGE_VAL;
+    }
+  } catch (...) {
+    Fail(c, "exception in the objective");
+    return HUGE_VAL;
+  }
+  return f;
+}
+
+double ConstraintCallback(unsigned n, const double* x, double* grad, void* data) {
+  auto* cc = static_cast<ConstraintContext*>(data);
+  double v = HUGE_VAL;
+  try {
+    std::span<double> g = grad != nullptr ? std::span<double>(grad, n) : std::span<double>();
+    if (!cc->shared->graph->EvaluateConstraint(cc->index, std::span<const double>(x, n), &v, g) ||
+        !std::isfinite(v)) {
+      Fail(cc->shared, "constraint " + std::to_string(cc->index) + " cannot be evaluated");
+      return HUGE_VAL;
+    }
+  } catch (...) {
+    Fail(cc->shared, "exception in constraint " + std::to_string(cc->index));
+    return HUGE_VAL;
+  }
+  return v;
+}
+
+// Applies the shared stopping criteria to `opt`.
+bool ApplyStopping(nlopt_opt opt, const NloptSolver::Options& o) {
+  return nlopt_set_xtol_rel(opt, o.xtol_rel) == NLOPT_SUCCESS &&
+         nlopt_set_ftol_rel(opt, o.ftol_rel) == NLOPT_SUCCESS &&
+         nlopt_set_xtol_abs1(opt, o.xtol_abs) == NLOPT_SUCCESS &&
+         nlopt_set_ftol_abs(opt, o.ftol_abs) == NLOPT_SUCCESS &&
+         nlopt_set_maxeval(opt, o.max_evaluations) == NLOPT_SUCCESS &&
+         nlopt_set_maxtime(opt, o.max_time_seconds) == NLOPT_SUCCESS &&
+         (o.vector_storage <= 0 ||
+          nlopt_set_vector_storage(opt, static_cast<unsigned>(o.vector_storage)) ==
+              NLOPT_SUCCESS);
+}
+
+}  // namespace
+
+bool NloptSolver::Options::IsValid(std::string* error) const {
+  if (!AlgorithmFromName(algorithm)) {
+    *error = "unknown NLopt algorithm '" + algorithm + "'";
+    return false;
+  }
+  if (!AlgorithmFromName(local_algorithm)) {
+    *error = "local_algorithm: unknown NLopt algorithm '" + local_algorithm + "'";
+    return false;
+  }
+  if (!(xtol_rel >= 0.0) || !(ftol_rel >= 0.0) || !(xtol_abs >= 0.0) || !(ftol_abs >= 0.0)) {
+    *error = "xtol_rel, ftol_rel, xtol_abs and ftol_abs must be >= 0";
+    return false;
+  }
+  if (max_evaluations < 1) {
+    *error = "max_evaluations must be >= 1";
+    return false;
+  }
+  if (!(max_time_seconds >= 0.0) || !(constraint_tolerance >= 0.0) || !(initial_step >= 0.0)) {
+    *error = "max_time_seconds, constraint_tolerance and initial_step must be >= 0";
+    return false;
+  }
+  if (vector_storage < 0) {
+    *error = "vector_storage must be >= 0";
+    return false;
+  }
+  return true;
+}
+
+StatusOr<NloptSolver::Options> NloptSolver::Options::FromParams(const std::string& algorithm,
+                                                                const SolverParams& params) {
+  Options o;
+  o.algorithm = algorithm;
+  internal::ParamReader r("nlopt:" + algorithm, params);
+  if (IsGlobal(algorithm)) {
+    // Relative x/f tolerances stop global searches at the first flat region; they run on
+    // the evaluation budget unless the caller sets tolerances explicitly.
+    o.xtol_rel = 0.0;
+    o.ftol_rel = 0.0;
+  }
+  VANTAGE_RETURN_IF_ERROR(
+      r.ReadChoice("local_algorithm", AlgorithmNameList(), &o.local_algorithm));
+  VANTAGE_RETURN_IF_ERROR(r.Read("xtol_rel", &o.xtol_rel));
+  VANTAGE_RETURN_IF_ERROR(r.Read("ftol_rel", &o.ftol_rel));
+  VANTAGE_RETURN_IF_ERROR(r.Read("xtol_abs", &o.xtol_abs));
+  VANTAGE_RETURN_IF_ERROR(r.Read("ftol_abs", &o.ftol_abs));
+  VANTAGE_RETURN_IF_ERROR(r.Read("max_evaluations", &o.max_evaluations));
+  VANTAGE_RETURN_IF_ERROR(r.Read("max_time_seconds", &o.max_time_seconds));
+  VANTAGE_RETURN_IF_ERROR(r.Read("constraint_tolerance", &o.constraint_tolerance));
+  VANTAGE_RETURN_IF_ERROR(r.Read("initial_step", &o.initial_step));
+  VANTAGE_RETURN_IF_ERROR(r.Read("vector_storage", &o.vector_storage));
+  VANTAGE_RETURN_IF_ERROR(r.Read("seed", &o.seed));
+  VANTAGE_RETURN_IF_ERROR(r.Finish());
+  std::string error;
+  if (!o.IsValid(&error)) return r.Invalid(error);
+  return o;
+}
+
+StatusOr<std::unique_ptr<Solver>> NloptSolver::Create(const std::string& registry_name,
+                                                      const std::string& algorithm,
+                                                      const SolverParams& params) {
+  if (!AlgorithmFromName(algorithm)) {
+    return Status::NotFound("unknown NLopt algorithm '" + algorithm +
+                            "' in solver name '" + registry_name + "' (valid: " +
+                            AlgorithmNames() + ")");
+  }
+  StatusOr<Options> o = Options::FromParams(algorithm, params);
+  if (!o.ok()) return o.status();
+  return std::unique_ptr<Solver>(std::make_unique<NloptSolver>(registry_name, *o));
+}
+
+SolverSummary NloptSolver::Solve(const CostGraph& graph, std::span<double> x) const {
+  const nlopt_algorithm algorithm = *AlgorithmFromName(options_.algorithm);
+  if (IsGlobal(options_.algorithm)) {
+    for (int i = 0; i < graph.num_parameters(); ++i) {
+      if (!std::isfinite(graph.lower_bounds()[static_cast<size_t>(i)]) ||
+          !std::isfinite(graph.upper_bounds()[static_cast<size_t>(i)])) {
+        return internal::RejectProblem(
+            Name(), graph, x,
+            "global NLopt algorithm " + options_.algorithm +
+                " needs finite bounds on every coordinate (coordinate " + std::to_string(i) +
+                " is unbounded)");
+      }
+    }
+  }
+  const Options& o = options_;
+  return internal::RunSolve(
+      Name(), graph, x,
+      [&graph, &o, algorithm](internal::TrackedObjective& objective, std::span<double> xk) {
+        internal::SolveOutcome out;
+        const unsigned n = static_cast<unsigned>(xk.size());
+        OptPtr opt(nlopt_create(algorithm, n));
+        if (!opt) {
+          out.termination = TerminationType::kNumericalFailure;
+          out.message = "nlopt_create failed";
+          return out;
+        }
+        CallbackContext context{&objective, &graph, opt.get(), false, ""};
+        std::vector<ConstraintContext> constraint_contexts(graph.constraints().size());
+        auto invalid = [&out, &opt](const std::string& what) {
+          out.termination = TerminationType::kInvalidProblem;
+          const char* err = nlopt_get_errmsg(opt.get());
+          out.message = what + (err != nullptr ? std::string(": ") + err : std::string());
+          return out;
+        };
+        if (nlopt_set_min_objective(opt.get(), ObjectiveCallback, &context) != NLOPT_SUCCESS) {
+          return invalid("NLopt rejected the objective");
+        }
+        if (nlopt_set_lower_bounds(opt.get(), graph.lower_bounds().data()) != NLOPT_SUCCESS ||
+            nlopt_set_upper_bounds(opt.get(), graph.upper_bounds().data()) != NLOPT_SUCCESS) {
+          return invalid("NLopt rejected the bounds");
+        }
+        for (size_t c = 0; c < constraint_contexts.size(); ++c) {
+          constraint_contexts[c] = {&context, static_cast<int>(c)};
+          if (nlopt_add_inequality_constraint(opt.get(), ConstraintCallback,
+                                              &constraint_contexts[c],
+                                              o.constraint_tolerance) != NLOPT_SUCCESS) {
+            return invalid("NLopt algorithm " + o.algorithm +
+                           " does not support inequality constraints");
+          }
+        }
+        if (!ApplyStopping(opt.get(), o)) return invalid("NLopt rejected a stopping criterion");
+        if (o.initial_step > 0.0 &&
+            nlopt_set_initial_step1(opt.get(), o.initial_step) != NLOPT_SUCCESS) {
+          return invalid("NLopt rejected initial_step");
+        }
+        if (NeedsLocalOptimizer(o.algorithm)) {
+          OptPtr local(nlopt_create(*AlgorithmFromName(o.local_algorithm), n));
+          if (!local || !ApplyStopping(local.get(), o) ||
+              nlopt_set_local_optimizer(opt.get(), local.get()) != NLOPT_SUCCESS) {
+            return invalid("NLopt rejected local_algorithm " + o.local_algorithm);
+          }
+        }
+        // NLopt's randomised algorithms draw from its own generator; seed it for determinism.
+        nlopt_srand(static_cast<unsigned long>(o.seed));
+        double f = 0.0;
+        const nlopt_result result = nlopt_optimize(opt.get(), xk.data(), &f);
+        out.iterations = nlopt_get_numevals(opt.get());
+        out.message = std::string("NLopt ") + nlopt_result_to_string(result);
+        if (context.failed) {
+          out.termination = TerminationType::kNumericalFailure;
+          out.message += ": " + context.failure;
+          return out;
+        }
+        switch (result) {
+          case NLOPT_SUCCESS:
+          case NLOPT_STOPVAL_REACHED:
+          case NLOPT_FTOL_REACHED:
+          case NLOPT_XTOL_REACHED:
+            out.termination = TerminationType::kConverged;
+            break;
+          case NLOPT_MAXEVAL_REACHED:
+          case NLOPT_MAXTIME_REACHED:
+            out.termination = TerminationType::kMaxIterations;
+            break;
+          case NLOPT_INVALID_ARGS:
+            out.termination = TerminationType::kInvalidProblem;
+            break;
+          case NLOPT_OUT_OF_MEMORY:
+          case NLOPT_FORCED_STOP:
+            out.termination = TerminationType::kNumericalFailure;
+            break;
+          default:  // NLOPT_FAILURE, NLOPT_ROUNDOFF_LIMITED: stalled, x is the best NLopt had
+            out.termination = TerminationType::kNoProgress;
+            break;
+        }
+        if (const char* err = nlopt_get_errmsg(opt.get()); err != nullptr) {
+          out.message += std::string(": ") + err;
+        }
+        return out;
+      });
+}
+
+}  // namespace vantage

@@ -1,0 +1,180 @@
+#include "vantage/solvers/sampling.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "param_reader.h"
+#include "solve_common.h"
+
+namespace vantage {
+namespace {
+
+constexpr double kRejected = std::numeric_limits<double>::infinity();
+
+// Value of x for ranking: +inf when it fails to evaluate or violates a constraint.
+double Score(internal::TrackedObjective& objective, const CostGraph& graph,
+             std::span<const double> x) {
+  double f = 0.0;
+  if (!objective.Evaluate(x, &f)) return kRejected;
+  // Rejection sampling can afford strict feasibility (no tolerance).
+  if (!graph.constraints().empty() && !graph.IsFeasible(x, 0.0)) {
+    return kRejected;
+  }
+  return f;
+}
+
+}  // namespace
+
+bool SamplingSolver::Options::IsValid(std::string* error) const {
+  if (random_samples < 0 || cem_iterations < 0) {
+    *error = "random_samples and cem_iterations must be >= 0";
+    return false;
+  }
+  if (cem_samples < 2) {
+    *error = "cem_samples must be >= 2 (got " + std::to_string(cem_samples) + ")";
+    return false;
+  }
+  if (!(elite_fraction > 0.0 && elite_fraction <= 1.0)) {
+    *error = "elite_fraction must be in (0, 1]";
+    return false;
+  }
+  if (!(smoothing > 0.0 && smoothing <= 1.0)) {
+    *error = "smoothing must be in (0, 1]";
+    return false;
+  }
+  if (!(initial_sigma_fraction > 0.0) || !(radius > 0.0)) {
+    *error = "initial_sigma_fraction and radius must be > 0";
+    return false;
+  }
+  if (!(sigma_tolerance >= 0.0)) {
+    *error = "sigma_tolerance must be >= 0";
+    return false;
+  }
+  return true;
+}
+
+StatusOr<SamplingSolver::Options> SamplingSolver::Options::FromParams(
+    const SolverParams& params) {
+  Options o;
+  internal::ParamReader r("sampling", params);
+  VANTAGE_RETURN_IF_ERROR(r.Read("seed", &o.seed));
+  VANTAGE_RETURN_IF_ERROR(r.Read("random_samples", &o.random_samples));
+  VANTAGE_RETURN_IF_ERROR(r.Read("cem_iterations", &o.cem_iterations));
+  VANTAGE_RETURN_IF_ERROR(r.Read("cem_samples", &o.cem_samples));
+  VANTAGE_RETURN_IF_ERROR(r.Read("elite_fraction", &o.elite_fraction));
+  VANTAGE_RETURN_IF_ERROR(r.Read("smoothing", &o.smoothing));
+  VANTAGE_RETURN_IF_ERROR(r.Read("initial_sigma_fraction", &o.initial_sigma_fraction));
+  VANTAGE_RETURN_IF_ERROR(r.Read("radius", &o.radius));
+  VANTAGE_RETURN_IF_ERROR(r.Read("sigma_tolerance", &o.sigma_tolerance));
+  VANTAGE_RETURN_IF_ERROR(r.Finish());
+  std::string error;
+  if (!o.IsValid(&error)) return r.Invalid(error);
+  return o;
+}
+
+StatusOr<std::unique_ptr<Solver>> SamplingSolver::Create(const SolverParams& params) {
+  StatusOr<Options> o = Options::FromParams(params);
+  if (!o.ok()) return o.status();
+  return std::unique_ptr<Solver>(std::make_unique<SamplingSolver>(*o));
+}
+
+SolverSummary SamplingSolver::Solve(const CostGraph& graph, std::span<double> x) const {
+  const Options o = options_;
+  return internal::RunSolve(
+      Name(), graph, x, [&graph, o](internal::TrackedObjective& objective, std::span<double> xk) {
+        internal::SolveOutcome out;
+        const size_t n = xk.size();
+        const std::vector<double>& lo = graph.lower_bounds();
+        const std::vector<double>& hi = graph.upper_bounds();
+        // Search box of the random phase and the scale of the CEM spread.
+        std::vector<double> box_lo(n), box_hi(n);
+        for (size_t i = 0; i < n; ++i) {
+          const bool both = std::isfinite(lo[i]) && std::isfinite(hi[i]);
+          box_lo[i] = both ? lo[i] : std::max(lo[i], xk[i] - o.radius);
+          box_hi[i] = both ? hi[i] : std::min(hi[i], xk[i] + o.radius);
+        }
+        std::mt19937_64 rng(o.seed);
+
+        std::vector<double> best(xk.begin(), xk.end());
+        double best_score = Score(objective, graph, best);
+        std::vector<double> sample(n);
+        for (int s = 0; s < o.random_samples; ++s) {
+          for (size_t i = 0; i < n; ++i) {
+            sample[i] = std::uniform_real_distribution<double>(box_lo[i], box_hi[i])(rng);
+          }
+          const double v = Score(objective, graph, sample);
+          if (v < best_score) {
+            best_score = v;
+            best = sample;
+          }
+        }
+
+        std::vector<double> mean = best, sigma(n);
+        for (size_t i = 0; i < n; ++i) {
+          sigma[i] = o.initial_sigma_fraction * 0.5 * (box_hi[i] - box_lo[i]);
+        }
+        const int num_elites =
+            std::max(1, static_cast<int>(std::ceil(o.elite_fraction * o.cem_samples)));
+        std::vector<std::vector<double>> population(static_cast<size_t>(o.cem_samples),
+                                                    std::vector<double>(n));
+        std::vector<double> scores(static_cast<size_t>(o.cem_samples));
+        std::vector<int> order(static_cast<size_t>(o.cem_samples));
+        out.termination = TerminationType::kMaxIterations;
+        out.message = "cem_iterations reached";
+        for (int it = 0; it < o.cem_iterations; ++it) {
+          bool collapsed = true;
+          for (size_t i = 0; i < n; ++i) {
+            const double half = 0.5 * (box_hi[i] - box_lo[i]);
+            if (sigma[i] > o.sigma_tolerance * half) collapsed = false;
+          }
+          if (collapsed) {
+            out.termination = TerminationType::kConverged;
+            out.message = "sampling distribution collapsed below sigma_tolerance";
+            break;
+          }
+          for (size_t p = 0; p < population.size(); ++p) {
+            for (size_t i = 0; i < n; ++i) {
+              const double draw = sigma[i] > 0.0
+                                      ? std::normal_distribution<double>(mean[i], sigma[i])(rng)
+                                      : mean[i];
+              population[p][i] = std::clamp(draw, lo[i], hi[i]);
+            }
+            scores[p] = Score(objective, graph, population[p]);
+          }
+          std::iota(order.begin(), order.end(), 0);
+          std::stable_sort(order.begin(), order.end(), [&scores](int a, int b) {
+            return scores[static_cast<size_t>(a)] < scores[static_cast<size_t>(b)];
+          });
+          if (scores[static_cast<size_t>(order[0])] < best_score) {
+            best_score = scores[static_cast<size_t>(order[0])];
+            best = population[static_cast<size_t>(order[0])];
+          }
+          // Elites: the incumbent best plus the best finite samples of this iteration.
+          std::vector<const std::vector<double>*> elites = {&best};
+          for (int e = 0; e < num_elites; ++e) {
+            const size_t p = static_cast<size_t>(order[static_cast<size_t>(e)]);
+            if (scores[p] < kRejected) elites.push_back(&population[p]);
+          }
+          const double count = static_cast<double>(elites.size());
+          for (size_t i = 0; i < n; ++i) {
+            double m = 0.0;
+            for (const auto* e : elites) m += (*e)[i];
+            m /= count;
+            double var = 0.0;
+            for (const auto* e : elites) var += ((*e)[i] - m) * ((*e)[i] - m);
+            const double sd = std::sqrt(var / count);
+            mean[i] = o.smoothing * m + (1.0 - o.smoothing) * mean[i];
+            sigma[i] = o.smoothing * sd + (1.0 - o.smoothing) * sigma[i];
+          }
+          out.iterations = it + 1;
+        }
+        std::copy(best.begin(), best.end(), xk.begin());
+        return out;
+      });
+}
+
+}  // namespace vantage

@@ -1,0 +1,75 @@
+#pragma once
+// Shared scaffolding of every vantage solver: start-point checks, evaluation counting,
+// best-point bookkeeping and the final choice of the returned point, so that each solver
+// honours the Solver contract (vantage/optim/solver.h) the same way:
+//  * the start is projected onto the box bounds and must evaluate (else kNumericalFailure);
+//  * every objective evaluation goes through TrackedObjective, which remembers the best point
+//    seen that is inside the bounds and (if the graph has constraints) feasible;
+//  * the returned x is the best of {solver's final point, best point seen, start}, feasible
+//    points first, so the result is never worse than a feasible start;
+//  * final_objective is graph.Evaluate at the returned x.
+
+#include <functional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vantage/optim/cost_graph.h"
+#include "vantage/optim/solver.h"
+
+namespace vantage::internal {
+
+// Constraint violation accepted as feasible when choosing the returned point. Loose enough
+// for COBYLA/SLSQP's final iterates (which satisfy constraints to ~1e-8..1e-10), tight enough
+// to be meaningless for gimbal limits in radians.
+inline constexpr double kFeasibilityTolerance = 1e-6;
+
+class TrackedObjective {
+ public:
+  explicit TrackedObjective(const CostGraph& graph);
+
+  // graph.Evaluate with counting and best-point tracking. Never throws: a throwing term is a
+  // failed evaluation.
+  bool Evaluate(std::span<const double> x, double* value, std::span<double> gradient = {});
+
+  int evaluations() const { return evaluations_; }
+  bool has_best() const { return has_best_; }
+  double best_value() const { return best_value_; }
+  const std::vector<double>& best_x() const { return best_x_; }
+  // True once any evaluation failed (non-finite value/gradient or a failing term).
+  bool saw_failure() const { return saw_failure_; }
+
+ private:
+  bool InBoundsAndFeasible(std::span<const double> x) const;
+
+  const CostGraph& graph_;
+  int evaluations_ = 0;
+  bool has_best_ = false;
+  bool saw_failure_ = false;
+  double best_value_ = 0.0;
+  std::vector<double> best_x_;
+};
+
+// What a solver's core loop reports; x is left holding its final point.
+struct SolveOutcome {
+  TerminationType termination = TerminationType::kNoProgress;
+  std::string message;
+  int iterations = 0;
+  // Evaluations the library made outside TrackedObjective (e.g. Ceres residual evaluations);
+  // added to the tracked count.
+  int extra_evaluations = 0;
+};
+
+using SolveAlgorithm = std::function<SolveOutcome(TrackedObjective& objective, std::span<double> x)>;
+
+// Runs `algorithm` under the shared contract described above and fills the summary.
+// Exceptions escaping `algorithm` become kNumericalFailure with the exception's message.
+SolverSummary RunSolve(std::string_view solver_name, const CostGraph& graph, std::span<double> x,
+                       const SolveAlgorithm& algorithm);
+
+// Summary for a problem the solver rejects before starting (x untouched).
+SolverSummary RejectProblem(std::string_view solver_name, const CostGraph& graph,
+                            std::span<const double> x, std::string message);
+
+}  // namespace vantage::internal
