@@ -77,8 +77,12 @@ class ReparameterisedObjective final : public ceres::FirstOrderFunction {
  public:
   ReparameterisedObjective(internal::TrackedObjective* objective, const BoxReparameterisation* map,
                            int n)
-      : objective_(objective), map_(map), n_(n), x_(static_cast<size_t>(n)),
-        dx_dz_(static_cast<size_t>(n)), grad_x_(static_cast<size_t>(n)) {}
+      : objective_(objective),
+        map_(map),
+        n_(n),
+        x_(static_cast<size_t>(n)),
+        dx_dz_(static_cast<size_t>(n)),
+        grad_x_(static_cast<size_t>(n)) {}
 
   bool Evaluate(const double* z, double* cost, double* gradient) const override {
     map_->ToBox(z, x_.data(), dx_dz_.data());
@@ -101,13 +105,12 @@ class ReparameterisedObjective final : public ceres::FirstOrderFunction {
 
 ceres::GradientProblemSolver::Options ToCeres(const CeresGradientSolver::Options& o) {
   ceres::GradientProblemSolver::Options c;
-  c.line_search_direction_type = o.direction == "lbfgs" ? ceres::LBFGS
+  c.line_search_direction_type = o.direction == "lbfgs"  ? ceres::LBFGS
                                  : o.direction == "bfgs" ? ceres::BFGS
                                                          : ceres::NONLINEAR_CONJUGATE_GRADIENT;
-  c.nonlinear_conjugate_gradient_type = o.ncg_type == "fletcher_reeves" ? ceres::FLETCHER_REEVES
-                                        : o.ncg_type == "hestenes_stiefel"
-                                            ? ceres::HESTENES_STIEFEL
-                                            : ceres::POLAK_RIBIERE;
+  c.nonlinear_conjugate_gradient_type = o.ncg_type == "fletcher_reeves"    ? ceres::FLETCHER_REEVES
+                                        : o.ncg_type == "hestenes_stiefel" ? ceres::HESTENES_STIEFEL
+                                                                           : ceres::POLAK_RIBIERE;
   c.line_search_type = o.line_search == "armijo" ? ceres::ARMIJO : ceres::WOLFE;
   c.max_lbfgs_rank = o.lbfgs_rank;
   c.max_num_iterations = o.max_iterations;
@@ -186,9 +189,8 @@ SolverSummary CeresGradientSolver::Solve(const CostGraph& graph, std::span<doubl
 
         internal::SolveOutcome out;
         out.message = summary.message;
-        out.iterations = summary.iterations.empty()
-                             ? 0
-                             : static_cast<int>(summary.iterations.size()) - 1;
+        out.iterations =
+            summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
         switch (summary.termination_type) {
           case ceres::CONVERGENCE:
             out.termination = TerminationType::kConverged;

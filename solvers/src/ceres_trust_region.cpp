@@ -111,10 +111,9 @@ StatusOr<CeresTrustRegionSolver::Options> CeresTrustRegionSolver::Options::FromP
   Options o;
   internal::ParamReader r("ceres-lm", params);
   VANTAGE_RETURN_IF_ERROR(r.ReadChoice("trust_region", {"lm", "dogleg"}, &o.trust_region));
+  VANTAGE_RETURN_IF_ERROR(r.ReadChoice("dogleg_type", {"traditional", "subspace"}, &o.dogleg_type));
   VANTAGE_RETURN_IF_ERROR(
-      r.ReadChoice("dogleg_type", {"traditional", "subspace"}, &o.dogleg_type));
-  VANTAGE_RETURN_IF_ERROR(r.ReadChoice("linear_solver", {"dense_qr", "dense_normal_cholesky"},
-                                       &o.linear_solver));
+      r.ReadChoice("linear_solver", {"dense_qr", "dense_normal_cholesky"}, &o.linear_solver));
   VANTAGE_RETURN_IF_ERROR(r.Read("max_iterations", &o.max_iterations));
   VANTAGE_RETURN_IF_ERROR(r.Read("function_tolerance", &o.function_tolerance));
   VANTAGE_RETURN_IF_ERROR(r.Read("gradient_tolerance", &o.gradient_tolerance));

@@ -45,8 +45,7 @@ StatusOr<std::unique_ptr<Solver>> GradientDescentSolver::Create(const SolverPara
 
 SolverSummary GradientDescentSolver::Solve(const CostGraph& graph, std::span<double> x) const {
   if (!graph.constraints().empty()) {
-    return internal::RejectProblem(Name(), graph, x,
-                                   "gd does not support inequality constraints");
+    return internal::RejectProblem(Name(), graph, x, "gd does not support inequality constraints");
   }
   const Options o = options_;
   return internal::RunSolve(

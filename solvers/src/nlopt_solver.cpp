@@ -40,7 +40,9 @@ bool NeedsLocalOptimizer(const std::string& name) {
   return name.find("AUGLAG") != std::string::npos || name.find("MLSL") != std::string::npos;
 }
 
-bool IsGlobal(const std::string& name) { return !name.empty() && name[0] == 'G'; }
+bool IsGlobal(const std::string& name) {
+  return !name.empty() && name[0] == 'G';
+}
 
 struct OptDeleter {
   void operator()(nlopt_opt opt) const { nlopt_destroy(opt); }
@@ -108,8 +110,7 @@ bool ApplyStopping(nlopt_opt opt, const NloptSolver::Options& o) {
          nlopt_set_maxeval(opt, o.max_evaluations) == NLOPT_SUCCESS &&
          nlopt_set_maxtime(opt, o.max_time_seconds) == NLOPT_SUCCESS &&
          (o.vector_storage <= 0 ||
-          nlopt_set_vector_storage(opt, static_cast<unsigned>(o.vector_storage)) ==
-              NLOPT_SUCCESS);
+          nlopt_set_vector_storage(opt, static_cast<unsigned>(o.vector_storage)) == NLOPT_SUCCESS);
 }
 
 }  // namespace
@@ -153,8 +154,7 @@ StatusOr<NloptSolver::Options> NloptSolver::Options::FromParams(const std::strin
     o.xtol_rel = 0.0;
     o.ftol_rel = 0.0;
   }
-  VANTAGE_RETURN_IF_ERROR(
-      r.ReadChoice("local_algorithm", AlgorithmNameList(), &o.local_algorithm));
+  VANTAGE_RETURN_IF_ERROR(r.ReadChoice("local_algorithm", AlgorithmNameList(), &o.local_algorithm));
   VANTAGE_RETURN_IF_ERROR(r.Read("xtol_rel", &o.xtol_rel));
   VANTAGE_RETURN_IF_ERROR(r.Read("ftol_rel", &o.ftol_rel));
   VANTAGE_RETURN_IF_ERROR(r.Read("xtol_abs", &o.xtol_abs));
@@ -175,9 +175,8 @@ StatusOr<std::unique_ptr<Solver>> NloptSolver::Create(const std::string& registr
                                                       const std::string& algorithm,
                                                       const SolverParams& params) {
   if (!AlgorithmFromName(algorithm)) {
-    return Status::NotFound("unknown NLopt algorithm '" + algorithm +
-                            "' in solver name '" + registry_name + "' (valid: " +
-                            AlgorithmNames() + ")");
+    return Status::NotFound("unknown NLopt algorithm '" + algorithm + "' in solver name '" +
+                            registry_name + "' (valid: " + AlgorithmNames() + ")");
   }
   StatusOr<Options> o = Options::FromParams(algorithm, params);
   if (!o.ok()) return o.status();
@@ -190,11 +189,10 @@ SolverSummary NloptSolver::Solve(const CostGraph& graph, std::span<double> x) co
     for (int i = 0; i < graph.num_parameters(); ++i) {
       if (!std::isfinite(graph.lower_bounds()[static_cast<size_t>(i)]) ||
           !std::isfinite(graph.upper_bounds()[static_cast<size_t>(i)])) {
-        return internal::RejectProblem(
-            Name(), graph, x,
-            "global NLopt algorithm " + options_.algorithm +
-                " needs finite bounds on every coordinate (coordinate " + std::to_string(i) +
-                " is unbounded)");
+        return internal::RejectProblem(Name(), graph, x,
+                                       "global NLopt algorithm " + options_.algorithm +
+                                           " needs finite bounds on every coordinate (coordinate " +
+                                           std::to_string(i) + " is unbounded)");
       }
     }
   }

@@ -83,8 +83,8 @@ Status ParamReader::ReadChoice(const std::string& key, const std::vector<std::st
   }
   std::string list;
   for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-  return Status::InvalidArgument("solver '" + solver_name_ + "': parameter '" + key + "' = '" +
-                                 *v + "' is not one of: " + list);
+  return Status::InvalidArgument("solver '" + solver_name_ + "': parameter '" + key + "' = '" + *v +
+                                 "' is not one of: " + list);
 }
 
 Status ParamReader::Finish() const {

@@ -36,8 +36,7 @@ constexpr std::array<Entry, 5> kSolvers = {{
 
 }  // namespace
 
-StatusOr<std::unique_ptr<Solver>> CreateSolver(std::string_view name,
-                                               const SolverParams& params) {
+StatusOr<std::unique_ptr<Solver>> CreateSolver(std::string_view name, const SolverParams& params) {
   for (const Entry& e : kSolvers) {
     if (name == e.name) return e.factory(params);
   }

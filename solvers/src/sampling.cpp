@@ -57,8 +57,7 @@ bool SamplingSolver::Options::IsValid(std::string* error) const {
   return true;
 }
 
-StatusOr<SamplingSolver::Options> SamplingSolver::Options::FromParams(
-    const SolverParams& params) {
+StatusOr<SamplingSolver::Options> SamplingSolver::Options::FromParams(const SolverParams& params) {
   Options o;
   internal::ParamReader r("sampling", params);
   VANTAGE_RETURN_IF_ERROR(r.Read("seed", &o.seed));

@@ -61,7 +61,8 @@ struct SolveOutcome {
   int extra_evaluations = 0;
 };
 
-using SolveAlgorithm = std::function<SolveOutcome(TrackedObjective& objective, std::span<double> x)>;
+using SolveAlgorithm =
+    std::function<SolveOutcome(TrackedObjective& objective, std::span<double> x)>;
 
 // Runs `algorithm` under the shared contract described above and fills the summary.
 // Exceptions escaping `algorithm` become kNumericalFailure with the exception's message.

@@ -50,8 +50,8 @@ struct SolverSpec {
 };
 
 SolverSpec Spec(std::string name, SolverParams params, Accuracy accuracy,
-               bool needs_residuals = false, bool supports_constraints = false,
-               bool needs_finite_bounds = false) {
+                bool needs_residuals = false, bool supports_constraints = false,
+                bool needs_finite_bounds = false) {
   SolverSpec s;
   s.name = std::move(name);
   s.params = std::move(params);
@@ -102,16 +102,23 @@ struct Tolerance {
 
 Tolerance ToleranceFor(Accuracy a) {
   switch (a) {
-    case Accuracy::kPrecise: return {1e-7, 1e-3};
-    case Accuracy::kFixedStep: return {1e-5, 1e-2};
-    case Accuracy::kDerivativeFree: return {1e-6, 1e-2};
-    case Accuracy::kGlobal: return {1e-2, -1.0};
-    case Accuracy::kSampling: return {2e-2, -1.0};
+    case Accuracy::kPrecise:
+      return {1e-7, 1e-3};
+    case Accuracy::kFixedStep:
+      return {1e-5, 1e-2};
+    case Accuracy::kDerivativeFree:
+      return {1e-6, 1e-2};
+    case Accuracy::kGlobal:
+      return {1e-2, -1.0};
+    case Accuracy::kSampling:
+      return {2e-2, -1.0};
   }
   return {0.0, 0.0};
 }
 
-bool IsLocal(Accuracy a) { return a != Accuracy::kGlobal && a != Accuracy::kSampling; }
+bool IsLocal(Accuracy a) {
+  return a != Accuracy::kGlobal && a != Accuracy::kSampling;
+}
 
 // ---- independent reference minimiser (test-side) ---------------------------------------
 // Projected gradient descent with Armijo backtracking to a small projected gradient, then
@@ -237,7 +244,8 @@ CostGraph QuadraticChain() {
     EXPECT_TRUE(g.AddCostTerm(std::make_unique<testing::QuadraticUnary>(w[i], t[i]), {b[i]}).ok());
   }
   for (size_t i = 0; i + 1 < w.size(); ++i) {
-    EXPECT_TRUE(g.AddCostTerm(std::make_unique<testing::QuadraticPair>(2.0), {b[i], b[i + 1]}).ok());
+    EXPECT_TRUE(
+        g.AddCostTerm(std::make_unique<testing::QuadraticPair>(2.0), {b[i], b[i + 1]}).ok());
   }
   return g;
 }
@@ -311,8 +319,8 @@ const std::vector<ProblemSpec>& Problems() {
     {
       double f = 0.0;
       std::vector<double> x = QuadraticChainOptimum(&f);
-      ProblemSpec s = Problem("quadratic_chain", QuadraticChain, {0, 0, 0, 0}, {0, 0, 0, 0}, x,
-                              f, f, false, false);
+      ProblemSpec s = Problem("quadratic_chain", QuadraticChain, {0, 0, 0, 0}, {0, 0, 0, 0}, x, f,
+                              f, false, false);
       s.overrides = {{"gd", {{"step", "0.04"}, {"max_iterations", "5000"}}},
                      {"sampling", {{"radius", "3"}}}};
       p.push_back(s);
@@ -320,13 +328,12 @@ const std::vector<ProblemSpec>& Problems() {
     {
       ProblemSpec s = Problem("rosenbrock", Rosenbrock, {-1.2, 1.0}, {-1.2, 1.0}, {1.0, 1.0}, 0.0,
                               0.0, false, false);
-      s.overrides = {
-          {"gd", {{"step", "5e-4"}, {"max_iterations", "300000"}}},
-          {"ceres-lbfgs", {{"max_iterations", "20000"}}},
-          {"nlopt:LN_COBYLA", {{"max_evaluations", "20000"}}},
-          {"nlopt:LN_BOBYQA", {{"max_evaluations", "20000"}}},
-          {"nlopt:LD_MMA", {{"max_evaluations", "20000"}}},
-          {"sampling", {{"radius", "2.5"}, {"cem_iterations", "200"}}}};
+      s.overrides = {{"gd", {{"step", "5e-4"}, {"max_iterations", "300000"}}},
+                     {"ceres-lbfgs", {{"max_iterations", "20000"}}},
+                     {"nlopt:LN_COBYLA", {{"max_evaluations", "20000"}}},
+                     {"nlopt:LN_BOBYQA", {{"max_evaluations", "20000"}}},
+                     {"nlopt:LD_MMA", {{"max_evaluations", "20000"}}},
+                     {"sampling", {{"radius", "2.5"}, {"cem_iterations", "200"}}}};
       p.push_back(s);
     }
     {
@@ -358,8 +365,8 @@ const std::vector<ProblemSpec>& Problems() {
       p.push_back(s);
     }
     {
-      ProblemSpec s = Problem("bound_optimum", BoundOptimum, {0, 0}, {0, 0}, {1.0, 0.5}, 4.0, 4.0,
-                              true, false);
+      ProblemSpec s =
+          Problem("bound_optimum", BoundOptimum, {0, 0}, {0, 0}, {1.0, 0.5}, 4.0, 4.0, true, false);
       s.overrides = {{"gd", {{"step", "0.1"}, {"max_iterations", "2000"}}}};
       p.push_back(s);
     }
@@ -558,10 +565,14 @@ class FailingTerm final : public CostTerm {
  private:
   bool Ok(double x) const {
     switch (mode_) {
-      case Failure::kReturnsFalse: return false;
-      case Failure::kReturnsNaN: return true;
-      case Failure::kThrows: throw std::runtime_error("term exploded");
-      case Failure::kFailsAboveHalf: return x <= 0.5;
+      case Failure::kReturnsFalse:
+        return false;
+      case Failure::kReturnsNaN:
+        return true;
+      case Failure::kThrows:
+        throw std::runtime_error("term exploded");
+      case Failure::kFailsAboveHalf:
+        return x <= 0.5;
     }
     return false;
   }

@@ -23,8 +23,8 @@ TEST(SolverRegistry, NamesAreTheDocumentedOnes) {
 }
 
 TEST(SolverRegistry, NloptFamilyByAlgorithmName) {
-  for (const char* name : {"nlopt:LD_SLSQP", "nlopt:LN_BOBYQA", "nlopt:GN_DIRECT_L",
-                           "nlopt:LD_MMA", "nlopt:LN_COBYLA", "nlopt:AUGLAG"}) {
+  for (const char* name : {"nlopt:LD_SLSQP", "nlopt:LN_BOBYQA", "nlopt:GN_DIRECT_L", "nlopt:LD_MMA",
+                           "nlopt:LN_COBYLA", "nlopt:AUGLAG"}) {
     StatusOr<std::unique_ptr<Solver>> s = CreateSolver(name);
     ASSERT_TRUE(s.ok()) << name << ": " << s.status().ToString();
     EXPECT_EQ((*s)->Name(), name);
@@ -53,8 +53,7 @@ void ExpectBadParam(const std::string& name, const SolverParams& params, const s
   StatusOr<std::unique_ptr<Solver>> s = CreateSolver(name, params);
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.status().code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(s.status().message().find("'" + key + "'"), std::string::npos)
-      << s.status().message();
+  EXPECT_NE(s.status().message().find("'" + key + "'"), std::string::npos) << s.status().message();
 }
 
 TEST(SolverRegistry, BadParametersNameTheKey) {

@@ -5,7 +5,6 @@
 // finite differences.
 
 #include <Eigen/Dense>
-
 #include <array>
 #include <cmath>
 #include <memory>
@@ -336,9 +335,8 @@ inline IglovHorizon MakeIglovHorizon(int horizon = 6) {
       }
     }
     h.single_step_best.push_back(best_theta);
-    (void)h.graph.AddCostTerm(
-        std::make_unique<InfoTerm>(poly, kLambdaInfo, 1.1 * max_abs + 0.1, t),
-        {block[static_cast<size_t>(t)]});
+    (void)h.graph.AddCostTerm(std::make_unique<InfoTerm>(poly, kLambdaInfo, 1.1 * max_abs + 0.1, t),
+                              {block[static_cast<size_t>(t)]});
   }
   for (int t = 1; t < horizon; ++t) {
     const std::array<Circle, 3> c = {circles[static_cast<size_t>(t - 1)],
@@ -351,8 +349,8 @@ inline IglovHorizon MakeIglovHorizon(int horizon = 6) {
     blocks.push_back(block[static_cast<size_t>(t + 1)]);
     (void)h.graph.AddCostTerm(
         std::make_unique<SmoothTerm>(c, std::array<bool, 3>{first, false, false},
-                                     std::array<double, 3>{kPreviousTheta, 0.0, 0.0},
-                                     kLambdaSmooth, t),
+                                     std::array<double, 3>{kPreviousTheta, 0.0, 0.0}, kLambdaSmooth,
+                                     t),
         blocks);
   }
   return h;

@@ -1,12 +1,12 @@
 // The test problems' analytic gradients and Jacobians against central finite differences,
 // and their least-squares forms against their values (exact, or value + constant).
 
+#include "test_problems.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
-
-#include "test_problems.h"
 
 namespace vantage {
 namespace {
@@ -61,7 +61,8 @@ void CheckTerm(const CostTerm& term, const std::vector<std::vector<double>>& blo
       EXPECT_NEAR(grads[k][j], (fp - fm) / (2 * kStep), 1e-5 * (1 + std::abs(grads[k][j])));
       for (int i = 0; i < m; ++i) {
         const double fd = (rp[static_cast<size_t>(i)] - rm[static_cast<size_t>(i)]) / (2 * kStep);
-        EXPECT_NEAR(jac[k][static_cast<size_t>(i) * p[k].size() + j], fd, 1e-5 * (1 + std::abs(fd)));
+        EXPECT_NEAR(jac[k][static_cast<size_t>(i) * p[k].size() + j], fd,
+                    1e-5 * (1 + std::abs(fd)));
       }
     }
   }

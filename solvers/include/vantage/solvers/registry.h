@@ -5,7 +5,7 @@
 //   gd           fixed-step projected gradient descent, the paper's Eq. 23-25   (gd.h)
 //   ceres-lbfgs  ceres::GradientProblemSolver: LBFGS, BFGS or nonlinear CG      (ceres_gradient.h)
 //   ceres-lm     ceres::Problem trust region (Levenberg-Marquardt or dogleg) on
-//                the terms' least-squares forms                                 (ceres_trust_region.h)
+//                the terms' least-squares forms (ceres_trust_region.h)
 //   nlopt-lbfgs  NLopt LD_LBFGS                                                 (nlopt_solver.h)
 //   nlopt:<ALG>  any NLopt algorithm by its NLopt name, e.g. nlopt:LD_SLSQP,
 //                nlopt:LN_BOBYQA, nlopt:GN_DIRECT_L                             (nlopt_solver.h)

@@ -31,15 +31,15 @@ namespace vantage {
 class SamplingSolver final : public Solver {
  public:
   struct Options {
-    std::uint64_t seed = 0;             // "seed"
-    int random_samples = 256;           // "random_samples" (>= 0)
-    int cem_iterations = 50;            // "cem_iterations" (>= 0)
-    int cem_samples = 64;               // "cem_samples" (>= 2)
-    double elite_fraction = 0.125;      // "elite_fraction" in (0, 1]
-    double smoothing = 0.7;             // "smoothing" in (0, 1]: weight of the new elites
+    std::uint64_t seed = 0;               // "seed"
+    int random_samples = 256;             // "random_samples" (>= 0)
+    int cem_iterations = 50;              // "cem_iterations" (>= 0)
+    int cem_samples = 64;                 // "cem_samples" (>= 2)
+    double elite_fraction = 0.125;        // "elite_fraction" in (0, 1]
+    double smoothing = 0.7;               // "smoothing" in (0, 1]: weight of the new elites
     double initial_sigma_fraction = 0.3;  // "initial_sigma_fraction" (> 0)
-    double radius = 1.0;                // "radius" (> 0): half-width for unbounded coordinates
-    double sigma_tolerance = 1e-9;      // "sigma_tolerance" (>= 0)
+    double radius = 1.0;                  // "radius" (> 0): half-width for unbounded coordinates
+    double sigma_tolerance = 1e-9;        // "sigma_tolerance" (>= 0)
 
     bool IsValid(std::string* error) const;
     static StatusOr<Options> FromParams(const SolverParams& params);
