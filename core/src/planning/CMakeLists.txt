@@ -1,1 +1,7 @@
-# Sources of the planning module (added by that module's work).
+# Sources of the planning module: IGLOV problem pieces (paper Sec. IV) and the planners.
+target_sources(vantage_core PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/sampling.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/polynomial.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/gimbal.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/horizon.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/planner.cpp)

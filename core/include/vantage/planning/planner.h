@@ -51,7 +51,7 @@ struct PlanResult {
   PlanStatus status = PlanStatus::kFailed;
   std::string message;
   Eigen::Vector3d landing_point = Eigen::Vector3d::Zero();  // world frame
-  double yaw = 0.0;    // gimbal yaw relative to the base [rad]
+  double yaw = 0.0;                                         // gimbal yaw relative to the base [rad]
   double pitch = 0.0;  // gimbal pitch relative to the base [rad], positive looks down
   // Objective of the horizon problem (Eq. 20) at the returned points, lower is better; for
   // single-step planners the negated gain of the chosen point.

@@ -1,0 +1,363 @@
+#include "vantage/planning/horizon.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vantage {
+
+const char* HorizonVariablesName(HorizonVariables v) {
+  switch (v) {
+    case HorizonVariables::kAngle:
+      return "angle";
+    case HorizonVariables::kAngleAndRadius:
+      return "angle-radius";
+  }
+  return "unknown";
+}
+
+bool HorizonOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& m) {
+    if (error != nullptr) *error = m;
+    return false;
+  };
+  if (horizon_length < 1) {
+    return fail("horizon.horizon_length must be >= 1 (got " + std::to_string(horizon_length) + ")");
+  }
+  if (!(lambda_info >= 0.0) || !std::isfinite(lambda_info)) {
+    return fail("horizon.lambda_info must be finite and >= 0");
+  }
+  if (!(lambda_smo >= 0.0) || !std::isfinite(lambda_smo)) {
+    return fail("horizon.lambda_smo must be finite and >= 0");
+  }
+  if (!(max_angle_change > 0.0)) return fail("horizon.max_angle_change must be > 0");
+  return true;
+}
+
+// ---- StepGainModel ----------------------------------------------------------------------------
+
+double StepGainModel::Gain(double theta, double radius, int circle, double* dtheta,
+                           double* dradius) const {
+  if (dradius != nullptr) *dradius = 0.0;
+  if (circle >= 0) {
+    return circles[static_cast<size_t>(circle)].ValueAndDerivative(theta, dtheta);
+  }
+  const int n = static_cast<int>(radii.size());
+  if (n == 1) return circles[0].ValueAndDerivative(theta, dtheta);
+  const double step = radii[1] - radii[0];
+  const double s = (radius - radii[0]) / step;
+  const int i = std::clamp(static_cast<int>(std::floor(s)), 0, n - 2);
+  const double w = s - i;
+  double d0 = 0.0, d1 = 0.0;
+  const double f0 = circles[static_cast<size_t>(i)].ValueAndDerivative(theta, &d0);
+  const double f1 = circles[static_cast<size_t>(i + 1)].ValueAndDerivative(theta, &d1);
+  if (dtheta != nullptr) *dtheta = (1.0 - w) * d0 + w * d1;
+  if (dradius != nullptr) *dradius = (f1 - f0) / step;
+  return (1.0 - w) * f0 + w * f1;
+}
+
+Eigen::Vector3d StepGainModel::Point(double theta, double radius) const {
+  const double a = motion_yaw + theta;
+  return {camera.x() + radius * std::cos(a), camera.y() + radius * std::sin(a), landing_height};
+}
+
+void StepGainModel::PointJacobian(double theta, double radius, Eigen::Vector3d* dtheta,
+                                  Eigen::Vector3d* dradius) const {
+  const double a = motion_yaw + theta;
+  if (dtheta != nullptr) *dtheta = {-radius * std::sin(a), radius * std::cos(a), 0.0};
+  if (dradius != nullptr) *dradius = {std::cos(a), std::sin(a), 0.0};
+}
+
+// ---- HorizonVariable --------------------------------------------------------------------------
+
+Eigen::Vector3d HorizonVariable::Point(const double* x) const {
+  return step->Point(x[0], circle >= 0 ? radius : x[1]);
+}
+
+Eigen::Matrix<double, 3, Eigen::Dynamic> HorizonVariable::Jacobian(const double* x) const {
+  Eigen::Matrix<double, 3, Eigen::Dynamic> j(3, BlockSize());
+  Eigen::Vector3d dt, dr;
+  step->PointJacobian(x[0], circle >= 0 ? radius : x[1], &dt, &dr);
+  j.col(0) = dt;
+  if (circle < 0) j.col(1) = dr;
+  return j;
+}
+
+double HorizonVariable::Gain(const double* x, double* gradient) const {
+  double dt = 0.0, dr = 0.0;
+  const double f = step->Gain(x[0], circle >= 0 ? radius : x[1], circle, &dt, &dr);
+  if (gradient != nullptr) {
+    gradient[0] = dt;
+    if (circle < 0) gradient[1] = dr;
+  }
+  return f;
+}
+
+// ---- InfoTerm ---------------------------------------------------------------------------------
+
+InfoTerm::InfoTerm(HorizonVariable variable, double lambda_info, std::string name)
+    : variable_(std::move(variable)), lambda_(lambda_info), name_(std::move(name)) {}
+
+bool InfoTerm::Evaluate(const double* const* blocks, double* value,
+                        double* const* gradients) const {
+  double dF[2] = {0.0, 0.0};
+  // F₊ = max(F, 0): a fitted polynomial can dip below zero between samples (all sampled gains
+  // are >= 0) and −½F² would then reward a large negative gain. −½F₊² is C¹.
+  const double F = std::max(variable_.Gain(blocks[0], dF), 0.0);
+  *value = -lambda_ * 0.5 * F * F;
+  if (gradients != nullptr && gradients[0] != nullptr) {
+    for (int j = 0; j < variable_.BlockSize(); ++j) gradients[0][j] = -lambda_ * F * dF[j];
+  }
+  return std::isfinite(*value);
+}
+
+bool InfoTerm::EvaluateResiduals(const double* const* blocks, double* residuals,
+                                 double* const* jacobians) const {
+  double dF[2] = {0.0, 0.0};
+  const double F = variable_.Gain(blocks[0], dF);
+  const double s = std::sqrt(lambda_);
+  residuals[0] = s * (variable_.step->gain_upper_bound - F);
+  if (jacobians != nullptr && jacobians[0] != nullptr) {
+    for (int j = 0; j < variable_.BlockSize(); ++j) jacobians[0][j] = -s * dF[j];
+  }
+  return std::isfinite(residuals[0]);
+}
+
+// ---- SmoothnessTerm ---------------------------------------------------------------------------
+
+SmoothnessTerm::SmoothnessTerm(std::optional<Eigen::Vector3d> fixed_first,
+                               std::vector<HorizonVariable> variables, double lambda_smo,
+                               std::string name)
+    : fixed_first_(std::move(fixed_first)),
+      variables_(std::move(variables)),
+      sqrt_lambda_(std::sqrt(lambda_smo)),
+      name_(std::move(name)) {}
+
+std::vector<int> SmoothnessTerm::BlockSizes() const {
+  std::vector<int> sizes;
+  for (const HorizonVariable& v : variables_) sizes.push_back(v.BlockSize());
+  return sizes;
+}
+
+bool SmoothnessTerm::EvaluateResiduals(const double* const* blocks, double* residuals,
+                                       double* const* jacobians) const {
+  // Second difference weights of (p_a, p_b, p_c).
+  static constexpr double kWeights[3] = {1.0, -2.0, 1.0};
+  const int offset = fixed_first_ ? 1 : 0;
+  Eigen::Vector3d r = fixed_first_ ? Eigen::Vector3d(*fixed_first_) : Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < variables_.size(); ++k) {
+    r += kWeights[k + static_cast<size_t>(offset)] * variables_[k].Point(blocks[k]);
+  }
+  r *= sqrt_lambda_;
+  for (int i = 0; i < 3; ++i) residuals[i] = r[i];
+  if (jacobians != nullptr) {
+    for (size_t k = 0; k < variables_.size(); ++k) {
+      if (jacobians[k] == nullptr) continue;
+      const Eigen::Matrix<double, 3, Eigen::Dynamic> j = sqrt_lambda_ *
+                                                         kWeights[k + static_cast<size_t>(offset)] *
+                                                         variables_[k].Jacobian(blocks[k]);
+      for (int row = 0; row < 3; ++row) {
+        for (int col = 0; col < j.cols(); ++col) {
+          jacobians[k][row * j.cols() + col] = j(row, col);  // row-major
+        }
+      }
+    }
+  }
+  return r.allFinite();
+}
+
+bool SmoothnessTerm::Evaluate(const double* const* blocks, double* value,
+                              double* const* gradients) const {
+  static constexpr double kWeights[3] = {1.0, -2.0, 1.0};
+  const int offset = fixed_first_ ? 1 : 0;
+  Eigen::Vector3d d = fixed_first_ ? Eigen::Vector3d(*fixed_first_) : Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < variables_.size(); ++k) {
+    d += kWeights[k + static_cast<size_t>(offset)] * variables_[k].Point(blocks[k]);
+  }
+  const double lambda = sqrt_lambda_ * sqrt_lambda_;
+  *value = lambda * d.squaredNorm();
+  if (gradients != nullptr) {
+    for (size_t k = 0; k < variables_.size(); ++k) {
+      if (gradients[k] == nullptr) continue;
+      const Eigen::Matrix<double, 3, Eigen::Dynamic> j = variables_[k].Jacobian(blocks[k]);
+      const Eigen::VectorXd g =
+          2.0 * lambda * kWeights[k + static_cast<size_t>(offset)] * (j.transpose() * d);
+      for (int c = 0; c < g.size(); ++c) gradients[k][c] = g(c);
+    }
+  }
+  return std::isfinite(*value);
+}
+
+// ---- Constraints ------------------------------------------------------------------------------
+
+GimbalLimitConstraint::GimbalLimitConstraint(HorizonVariable variable, Eigen::Vector3d mount_offset,
+                                             Angle angle, double limit, double sign,
+                                             std::string name)
+    : variable_(std::move(variable)),
+      mount_offset_(std::move(mount_offset)),
+      angle_(angle),
+      limit_(limit),
+      sign_(sign),
+      name_(std::move(name)) {}
+
+bool GimbalLimitConstraint::Evaluate(const double* const* blocks, double* value,
+                                     double* const* gradients) const {
+  const Eigen::Isometry3d& pose = variable_.step->base_pose;
+  const Eigen::Vector3d d = pose.inverse() * variable_.Point(blocks[0]) - mount_offset_;
+  if (d.head<2>().squaredNorm() == 0.0) return false;
+  double yaw = 0.0, pitch = 0.0;
+  Eigen::Vector3d dyaw, dpitch;
+  GimbalKinematics::AnglesOfDirection(d, &yaw, &pitch, &dyaw, &dpitch);
+  const bool is_yaw = angle_ == Angle::kYaw;
+  *value = sign_ * ((is_yaw ? yaw : pitch) - limit_);
+  if (gradients != nullptr && gradients[0] != nullptr) {
+    // d depends on x through p: ∂d/∂x = Rᵀ ∂p/∂x.
+    const Eigen::Matrix<double, 3, Eigen::Dynamic> jd =
+        pose.linear().transpose() * variable_.Jacobian(blocks[0]);
+    const Eigen::VectorXd g = sign_ * (jd.transpose() * (is_yaw ? dyaw : dpitch));
+    for (int c = 0; c < g.size(); ++c) gradients[0][c] = g(c);
+  }
+  return std::isfinite(*value);
+}
+
+AngleChangeConstraint::AngleChangeConstraint(int size_a, int size_b, double max_change, double sign,
+                                             std::string name)
+    : size_a_(size_a),
+      size_b_(size_b),
+      max_change_(max_change),
+      sign_(sign),
+      name_(std::move(name)) {}
+
+bool AngleChangeConstraint::Evaluate(const double* const* blocks, double* value,
+                                     double* const* gradients) const {
+  *value = sign_ * (blocks[1][0] - blocks[0][0]) - max_change_;
+  if (gradients != nullptr) {
+    if (gradients[0] != nullptr) {
+      std::fill(gradients[0], gradients[0] + size_a_, 0.0);
+      gradients[0][0] = -sign_;
+    }
+    if (gradients[1] != nullptr) {
+      std::fill(gradients[1], gradients[1] + size_b_, 0.0);
+      gradients[1][0] = sign_;
+    }
+  }
+  return true;
+}
+
+// ---- HorizonProblem ---------------------------------------------------------------------------
+
+std::vector<Eigen::Vector3d> HorizonProblem::Points(std::span<const double> x) const {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(variables.size());
+  for (size_t t = 0; t < variables.size(); ++t) {
+    points.push_back(variables[t].Point(x.data() + graph.block(static_cast<int>(t)).offset));
+  }
+  return points;
+}
+
+StatusOr<HorizonProblem> BuildHorizonProblem(
+    const std::vector<std::shared_ptr<const StepGainModel>>& steps,
+    const std::vector<HorizonStart>& starts, const std::optional<Eigen::Vector3d>& previous_point,
+    const HorizonOptions& options, const GimbalOptions& gimbal) {
+  std::string error;
+  if (!options.IsValid(&error)) return Status::InvalidArgument(error);
+  if (steps.empty()) return Status::InvalidArgument("horizon problem: no steps");
+  if (steps.size() != starts.size()) {
+    return Status::InvalidArgument("horizon problem: " + std::to_string(steps.size()) +
+                                   " steps but " + std::to_string(starts.size()) + " starts");
+  }
+  HorizonProblem problem;
+  const bool with_radius = options.variables == HorizonVariables::kAngleAndRadius;
+  for (size_t t = 0; t < steps.size(); ++t) {
+    const StepGainModel* s = steps[t].get();
+    if (s == nullptr || s->circles.empty() || s->circles.size() != s->radii.size()) {
+      return Status::InvalidArgument("horizon problem: step " + std::to_string(t) +
+                                     " has no (or inconsistent) circle models");
+    }
+    const HorizonStart& start = starts[t];
+    if (start.circle < 0 || start.circle >= static_cast<int>(s->circles.size())) {
+      return Status::InvalidArgument("horizon problem: step " + std::to_string(t) +
+                                     " starts on unknown circle " + std::to_string(start.circle));
+    }
+    HorizonVariable v;
+    v.step = steps[t];
+    v.circle = with_radius ? -1 : start.circle;
+    v.radius = s->radii[static_cast<size_t>(start.circle)];
+    const int block =
+        problem.graph.AddParameterBlock(v.BlockSize(), "x[t=" + std::to_string(t + 1) + "]");
+    VANTAGE_RETURN_IF_ERROR(problem.graph.SetBounds(block, 0, s->min_angle, s->max_angle));
+    problem.initial_x.push_back(std::clamp(start.theta, s->min_angle, s->max_angle));
+    if (with_radius) {
+      VANTAGE_RETURN_IF_ERROR(problem.graph.SetBounds(block, 1, s->radii.front(), s->radii.back()));
+      problem.initial_x.push_back(v.radius);
+    }
+    problem.variables.push_back(v);
+    auto info = problem.graph.AddCostTerm(
+        std::make_unique<InfoTerm>(v, options.lambda_info, "info[t=" + std::to_string(t + 1) + "]"),
+        {block});
+    if (!info.ok()) return info.status();
+  }
+  const int L = static_cast<int>(steps.size());
+  if (options.lambda_smo > 0.0) {
+    auto tag = [](int a, int b, int c) {
+      return "smooth[" + std::to_string(a) + "," + std::to_string(b) + "," + std::to_string(c) +
+             "]";
+    };
+    if (previous_point && L >= 2) {
+      auto term = std::make_unique<SmoothnessTerm>(
+          previous_point, std::vector<HorizonVariable>{problem.variables[0], problem.variables[1]},
+          options.lambda_smo, tag(0, 1, 2));
+      auto id = problem.graph.AddCostTerm(std::move(term), {0, 1});
+      if (!id.ok()) return id.status();
+    }
+    for (int t = 0; t + 2 < L; ++t) {
+      auto term = std::make_unique<SmoothnessTerm>(
+          std::nullopt,
+          std::vector<HorizonVariable>{problem.variables[static_cast<size_t>(t)],
+                                       problem.variables[static_cast<size_t>(t + 1)],
+                                       problem.variables[static_cast<size_t>(t + 2)]},
+          options.lambda_smo, tag(t + 1, t + 2, t + 3));
+      auto id = problem.graph.AddCostTerm(std::move(term), {t, t + 1, t + 2});
+      if (!id.ok()) return id.status();
+    }
+  }
+  if (options.constrain_gimbal) {
+    using A = GimbalLimitConstraint::Angle;
+    for (int t = 0; t < L; ++t) {
+      const HorizonVariable& v = problem.variables[static_cast<size_t>(t)];
+      const std::string ts = std::to_string(t + 1);
+      const struct {
+        A angle;
+        double limit, sign;
+        const char* name;
+      } limits[] = {{A::kYaw, gimbal.max_yaw, 1.0, "yaw<=max"},
+                    {A::kYaw, gimbal.min_yaw, -1.0, "yaw>=min"},
+                    {A::kPitch, gimbal.max_pitch, 1.0, "pitch<=max"},
+                    {A::kPitch, gimbal.min_pitch, -1.0, "pitch>=min"}};
+      for (const auto& l : limits) {
+        auto id = problem.graph.AddConstraint(
+            std::make_unique<GimbalLimitConstraint>(v, gimbal.mount_offset, l.angle, l.limit,
+                                                    l.sign, std::string(l.name) + "[t=" + ts + "]"),
+            {t});
+        if (!id.ok()) return id.status();
+      }
+    }
+  }
+  if (std::isfinite(options.max_angle_change)) {
+    for (int t = 0; t + 1 < L; ++t) {
+      const int sa = problem.variables[static_cast<size_t>(t)].BlockSize();
+      const int sb = problem.variables[static_cast<size_t>(t + 1)].BlockSize();
+      for (double sign : {1.0, -1.0}) {
+        auto id = problem.graph.AddConstraint(
+            std::make_unique<AngleChangeConstraint>(
+                sa, sb, options.max_angle_change, sign,
+                std::string(sign > 0 ? "dtheta<=max" : "dtheta>=-max") + "[" +
+                    std::to_string(t + 1) + "," + std::to_string(t + 2) + "]"),
+            {t, t + 1});
+        if (!id.ok()) return id.status();
+      }
+    }
+  }
+  return problem;
+}
+
+}  // namespace vantage

@@ -1,0 +1,230 @@
+#include "vantage/planning/polynomial.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+namespace vantage {
+namespace {
+
+// Relative size below which a leading coefficient is treated as zero when forming the
+// companion matrix (keeps the eigenvalue problem well posed for degenerate fits).
+constexpr double kLeadingCoefficientTolerance = 1e-12;
+// |Im λ| / (1 + |λ|) below which an eigenvalue of the companion matrix is a real root.
+constexpr double kRealRootTolerance = 1e-8;
+// Backtracking factor and growth factor of the gradient-ascent step.
+constexpr double kStepShrink = 0.5;
+constexpr double kStepGrow = 2.0;
+
+}  // namespace
+
+const char* PolynomialFitMethodName(PolynomialFitMethod m) {
+  switch (m) {
+    case PolynomialFitMethod::kScaledQr:
+      return "scaled-qr";
+    case PolynomialFitMethod::kNormalEquations:
+      return "normal-equations";
+  }
+  return "unknown";
+}
+
+const char* BestPointMethodName(BestPointMethod m) {
+  switch (m) {
+    case BestPointMethod::kGradientAscent:
+      return "gradient-ascent";
+    case BestPointMethod::kExactRoots:
+      return "exact";
+  }
+  return "unknown";
+}
+
+bool PolynomialFitOptions::IsValid(std::string* error) const {
+  if (degree < 0) {
+    if (error != nullptr)
+      *error = "polynomial.degree must be >= 0 (got " + std::to_string(degree) + ")";
+    return false;
+  }
+  return true;
+}
+
+bool BestPointOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& m) {
+    if (error != nullptr) *error = m;
+    return false;
+  };
+  if (!(initial_step > 0.0) || !std::isfinite(initial_step)) {
+    return fail("best_point.initial_step must be > 0");
+  }
+  if (max_iterations < 0) return fail("best_point.max_iterations must be >= 0");
+  if (!(step_tolerance > 0.0)) return fail("best_point.step_tolerance must be > 0");
+  return true;
+}
+
+Polynomial1d::Polynomial1d(std::vector<double> coefficients, double center, double scale)
+    : coefficients_(std::move(coefficients)), center_(center), scale_(scale) {
+  if (coefficients_.empty()) coefficients_.push_back(0.0);
+}
+
+StatusOr<Polynomial1d> Polynomial1d::Fit(std::span<const double> theta,
+                                         std::span<const double> values,
+                                         const PolynomialFitOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) return Status::InvalidArgument(error);
+  if (theta.size() != values.size()) {
+    return Status::InvalidArgument("polynomial fit: " + std::to_string(theta.size()) +
+                                   " abscissae but " + std::to_string(values.size()) + " values");
+  }
+  const int n = options.degree;
+  const auto m = static_cast<Eigen::Index>(theta.size());
+  if (m < n + 1) {
+    return Status::InvalidArgument("polynomial fit of degree " + std::to_string(n) +
+                                   " needs >= " + std::to_string(n + 1) + " samples (got " +
+                                   std::to_string(m) + ")");
+  }
+  for (Eigen::Index j = 0; j < m; ++j) {
+    if (!std::isfinite(theta[static_cast<size_t>(j)]) ||
+        !std::isfinite(values[static_cast<size_t>(j)])) {
+      return Status::InvalidArgument("polynomial fit: non-finite sample " + std::to_string(j));
+    }
+  }
+  const auto [lo_it, hi_it] = std::minmax_element(theta.begin(), theta.end());
+  double center = 0.0;
+  double scale = 1.0;
+  if (options.method == PolynomialFitMethod::kScaledQr) {
+    center = 0.5 * (*lo_it + *hi_it);
+    scale = 0.5 * (*hi_it - *lo_it);
+    if (!(scale > 0.0)) {
+      if (n > 0) return Status::InvalidArgument("polynomial fit: all abscissae are equal");
+      scale = 1.0;
+    }
+  }
+  Eigen::MatrixXd vandermonde(m, n + 1);
+  Eigen::VectorXd rhs(m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const double u = (theta[static_cast<size_t>(j)] - center) / scale;
+    double power = 1.0;
+    for (int k = 0; k <= n; ++k) {
+      vandermonde(j, k) = power;
+      power *= u;
+    }
+    rhs(j) = values[static_cast<size_t>(j)];
+  }
+  Eigen::VectorXd coeffs;
+  if (options.method == PolynomialFitMethod::kScaledQr) {
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(vandermonde);
+    if (qr.rank() < n + 1) {
+      return Status::NumericalFailure("polynomial fit: Vandermonde matrix has rank " +
+                                      std::to_string(qr.rank()) + " < " + std::to_string(n + 1) +
+                                      " (too few distinct angles)");
+    }
+    coeffs = qr.solve(rhs);
+  } else {
+    const Eigen::MatrixXd normal = vandermonde.transpose() * vandermonde;
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
+      return Status::NumericalFailure("polynomial fit: normal equations are not positive definite");
+    }
+    coeffs = ldlt.solve(vandermonde.transpose() * rhs);
+  }
+  if (!coeffs.allFinite()) {
+    return Status::NumericalFailure("polynomial fit: non-finite coefficients");
+  }
+  return Polynomial1d(std::vector<double>(coeffs.data(), coeffs.data() + coeffs.size()), center,
+                      scale);
+}
+
+double Polynomial1d::ValueAndDerivative(double theta, double* derivative) const {
+  const double u = (theta - center_) / scale_;
+  double value = 0.0;
+  double du = 0.0;
+  for (auto it = coefficients_.rbegin(); it != coefficients_.rend(); ++it) {
+    du = du * u + value;
+    value = value * u + *it;
+  }
+  if (derivative != nullptr) *derivative = du / scale_;
+  return value;
+}
+
+double Polynomial1d::Value(double theta) const {
+  return ValueAndDerivative(theta, nullptr);
+}
+
+double Polynomial1d::Derivative(double theta) const {
+  double d = 0.0;
+  ValueAndDerivative(theta, &d);
+  return d;
+}
+
+std::vector<double> CriticalPoints(const Polynomial1d& f, double lower, double upper) {
+  // Derivative in u: d_k = (k+1) c_{k+1}, k = 0..n-1.
+  const std::vector<double>& c = f.coefficients();
+  std::vector<double> d;
+  for (size_t k = 1; k < c.size(); ++k) d.push_back(static_cast<double>(k) * c[k]);
+  double max_abs = 0.0;
+  for (double v : d) max_abs = std::max(max_abs, std::abs(v));
+  while (!d.empty() && std::abs(d.back()) <= kLeadingCoefficientTolerance * max_abs) d.pop_back();
+  std::vector<double> roots;
+  if (d.size() < 2) return roots;  // constant (or zero) derivative: no isolated critical point
+  const auto deg = static_cast<Eigen::Index>(d.size()) - 1;
+  Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(deg, deg);
+  for (Eigen::Index i = 1; i < deg; ++i) companion(i, i - 1) = 1.0;
+  for (Eigen::Index i = 0; i < deg; ++i) {
+    companion(i, deg - 1) = -d[static_cast<size_t>(i)] / d.back();
+  }
+  Eigen::EigenSolver<Eigen::MatrixXd> eig(companion, /*computeEigenvectors=*/false);
+  if (eig.info() != Eigen::Success) return roots;
+  for (Eigen::Index i = 0; i < deg; ++i) {
+    const std::complex<double> z = eig.eigenvalues()(i);
+    if (std::abs(z.imag()) > kRealRootTolerance * (1.0 + std::abs(z))) continue;
+    const double theta = f.center() + f.scale() * z.real();
+    if (theta >= lower && theta <= upper) roots.push_back(theta);
+  }
+  std::sort(roots.begin(), roots.end());
+  return roots;
+}
+
+namespace {
+
+BestPoint GradientAscent(const Polynomial1d& f, double lower, double upper, double start,
+                         const BestPointOptions& options) {
+  double theta = std::clamp(start, lower, upper);
+  double slope = 0.0;
+  double value = f.ValueAndDerivative(theta, &slope);
+  double step_scale = slope != 0.0 ? options.initial_step / std::abs(slope) : 0.0;
+  for (int it = 0; it < options.max_iterations && slope != 0.0; ++it) {
+    const double trial = std::clamp(theta + step_scale * slope, lower, upper);
+    if (std::abs(trial - theta) < options.step_tolerance) break;
+    double trial_slope = 0.0;
+    const double trial_value = f.ValueAndDerivative(trial, &trial_slope);
+    if (trial_value > value) {
+      theta = trial;
+      value = trial_value;
+      slope = trial_slope;
+      step_scale *= kStepGrow;
+    } else {
+      step_scale *= kStepShrink;
+    }
+  }
+  return {theta, value};
+}
+
+}  // namespace
+
+BestPoint MaximizeOnInterval(const Polynomial1d& f, double lower, double upper, double start,
+                             const BestPointOptions& options) {
+  if (lower > upper) std::swap(lower, upper);
+  if (options.method == BestPointMethod::kGradientAscent) {
+    return GradientAscent(f, lower, upper, start, options);
+  }
+  BestPoint best{lower, f.Value(lower)};
+  auto consider = [&](double theta) {
+    const double v = f.Value(theta);
+    if (v > best.value) best = {theta, v};
+  };
+  consider(upper);
+  for (double r : CriticalPoints(f, lower, upper)) consider(r);
+  return best;
+}
+
+}  // namespace vantage

@@ -1,0 +1,53 @@
+#include "vantage/planning/sampling.h"
+
+#include <cmath>
+
+namespace vantage {
+
+bool SamplingOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& m) {
+    if (error != nullptr) *error = m;
+    return false;
+  };
+  if (!(min_radius > 0.0) || !std::isfinite(min_radius)) {
+    return fail("sampling.min_radius must be > 0 (got " + std::to_string(min_radius) + ")");
+  }
+  if (!(radius_step > 0.0) || !std::isfinite(radius_step)) {
+    return fail("sampling.radius_step must be > 0 (got " + std::to_string(radius_step) + ")");
+  }
+  if (num_anchor_points < 0) {
+    return fail("sampling.num_anchor_points must be >= 0 (got " +
+                std::to_string(num_anchor_points) + ")");
+  }
+  if (num_samples < 2 || num_samples % 2 != 0) {
+    return fail("sampling.num_samples must be even and >= 2 (got " + std::to_string(num_samples) +
+                ")");
+  }
+  if (!(angle_step > 0.0) || !std::isfinite(angle_step)) {
+    return fail("sampling.angle_step must be > 0 (got " + std::to_string(angle_step) + ")");
+  }
+  // Tolerance for N_SP/2·Δθ = π given in degrees (20° · 9 is π up to rounding).
+  constexpr double kAngleSlack = 1e-9;
+  if (max_angle() > std::numbers::pi + kAngleSlack) {
+    return fail("sampling: num_samples/2 * angle_step must be <= pi (got " +
+                std::to_string(max_angle()) + ")");
+  }
+  return true;
+}
+
+Eigen::Vector2d SampleOffset(double radius, double theta, double motion_yaw) {
+  return radius * Eigen::Vector2d(std::cos(motion_yaw + theta), std::sin(motion_yaw + theta));
+}
+
+double YawOf(const Eigen::Vector3d& direction) {
+  return std::atan2(direction.y(), direction.x());
+}
+
+double WrapAngle(double angle) {
+  const double two_pi = 2.0 * std::numbers::pi;
+  double a = std::fmod(angle + std::numbers::pi, two_pi);
+  if (a <= 0.0) a += two_pi;
+  return a - std::numbers::pi;
+}
+
+}  // namespace vantage

@@ -1,0 +1,73 @@
+#include "vantage/planning/sampling.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace vantage {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+TEST(SamplingOptions, TableOneDefaults) {
+  SamplingOptions s;
+  std::string error;
+  ASSERT_TRUE(s.IsValid(&error)) << error;
+  EXPECT_EQ(s.num_circles(), 11);
+  EXPECT_EQ(s.points_per_circle(), 19);
+  EXPECT_DOUBLE_EQ(s.Radius(0), 2.0);
+  EXPECT_NEAR(s.Radius(10), 6.0, 1e-12);
+  EXPECT_NEAR(s.Angle(0), -kPi, 1e-12);
+  EXPECT_DOUBLE_EQ(s.Angle(9), 0.0);
+  EXPECT_NEAR(s.Angle(18), kPi, 1e-12);
+  EXPECT_NEAR(s.Angle(10) - s.Angle(9), 20.0 * kPi / 180.0, 1e-15);
+}
+
+TEST(SamplingOptions, RejectsBadValues) {
+  std::string error;
+  SamplingOptions s;
+  s.num_samples = 7;
+  EXPECT_FALSE(s.IsValid(&error));
+  EXPECT_NE(error.find("num_samples"), std::string::npos);
+  s = {};
+  s.angle_step = 0.5;  // 9 * 0.5 > pi
+  EXPECT_FALSE(s.IsValid(&error));
+  s = {};
+  s.min_radius = -1.0;
+  EXPECT_FALSE(s.IsValid(&error));
+  EXPECT_NE(error.find("min_radius"), std::string::npos);
+}
+
+// Eq. 10: the sample lies at distance r_i from the camera, at angle θ from the motion direction.
+TEST(SampleOffset, RadiusAndAngleRelativeToMotion) {
+  SamplingOptions s;
+  for (double motion_yaw : {0.0, 0.7, -2.5, 3.1}) {
+    const Eigen::Vector2d dir(std::cos(motion_yaw), std::sin(motion_yaw));
+    for (int i = 0; i < s.num_circles(); ++i) {
+      for (int j = 0; j < s.points_per_circle(); ++j) {
+        const Eigen::Vector2d o = SampleOffset(s.Radius(i), s.Angle(j), motion_yaw);
+        EXPECT_NEAR(o.norm(), s.Radius(i), 1e-12);
+        // Signed angle from the motion direction (CCW positive).
+        const double cross = dir.x() * o.y() - dir.y() * o.x();
+        const double angle = std::atan2(cross, dir.dot(o));
+        EXPECT_NEAR(std::abs(WrapAngle(angle - s.Angle(j))), 0.0, 1e-9)
+            << "i=" << i << " j=" << j << " yaw=" << motion_yaw;
+      }
+    }
+  }
+  // θ = +90° is to the left of a robot driving along +x.
+  const Eigen::Vector2d left = SampleOffset(2.0, kPi / 2, 0.0);
+  EXPECT_NEAR(left.x(), 0.0, 1e-12);
+  EXPECT_NEAR(left.y(), 2.0, 1e-12);
+}
+
+TEST(WrapAngle, IntoHalfOpenInterval) {
+  EXPECT_NEAR(WrapAngle(3 * kPi), kPi, 1e-12);
+  EXPECT_NEAR(WrapAngle(-kPi), kPi, 1e-12);
+  EXPECT_NEAR(WrapAngle(0.5 - 4 * kPi), 0.5, 1e-12);
+  EXPECT_NEAR(WrapAngle(-0.5), -0.5, 1e-15);
+}
+
+}  // namespace
+}  // namespace vantage
