@@ -22,6 +22,7 @@ add_subdirectory(src/optim)
 add_subdirectory(src/map)
 add_subdirectory(src/metrics)
 add_subdirectory(src/planning)
+add_subdirectory(src/io)
 
 install(TARGETS vantage_core EXPORT vantageTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
