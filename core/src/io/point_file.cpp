@@ -85,7 +85,8 @@ StatusOr<std::vector<MapPoint>> ReadPointCsv(const std::string& path) {
     }
     MapPoint p;
     for (int k = 0; k < 3; ++k) {
-      if (!ParseDouble(f[static_cast<size_t>(k)], &p.position[k]) || !std::isfinite(p.position[k])) {
+      if (!ParseDouble(f[static_cast<size_t>(k)], &p.position[k]) ||
+          !std::isfinite(p.position[k])) {
         return Status::ParseError(Where(path, line_no) + "field " + std::to_string(k + 1) + " '" +
                                   f[static_cast<size_t>(k)] + "' is not a finite number");
       }
@@ -99,7 +100,8 @@ StatusOr<std::vector<MapPoint>> ReadPointCsv(const std::string& path) {
       p.id = points.size();
     }
     if (!ids.insert(p.id).second) {
-      return Status::ParseError(Where(path, line_no) + "duplicate point id " + std::to_string(p.id));
+      return Status::ParseError(Where(path, line_no) + "duplicate point id " +
+                                std::to_string(p.id));
     }
     points.push_back(p);
   }
@@ -151,7 +153,8 @@ StatusOr<std::vector<MapPoint>> ReadPointPly(const std::string& path) {
       std::string name;
       long count = -1;
       ss >> name >> count;
-      if (!ss || count < 0) return Status::ParseError(Where(path, line_no) + "malformed element line");
+      if (!ss || count < 0)
+        return Status::ParseError(Where(path, line_no) + "malformed element line");
       in_vertex = name == "vertex";
       if (in_vertex) {
         if (vertex_seen) return Status::ParseError(Where(path, line_no) + "second vertex element");
@@ -172,10 +175,10 @@ StatusOr<std::vector<MapPoint>> ReadPointPly(const std::string& path) {
         const char* names[2];
         int bytes;
         bool is_float;
-      } kTypes[] = {{{"char", "int8"}, 1, false},     {{"uchar", "uint8"}, 1, false},
-                    {{"short", "int16"}, 2, false},   {{"ushort", "uint16"}, 2, false},
-                    {{"int", "int32"}, 4, false},     {{"uint", "uint32"}, 4, false},
-                    {{"float", "float32"}, 4, true},  {{"double", "float64"}, 8, true}};
+      } kTypes[] = {{{"char", "int8"}, 1, false},    {{"uchar", "uint8"}, 1, false},
+                    {{"short", "int16"}, 2, false},  {{"ushort", "uint16"}, 2, false},
+                    {{"int", "int32"}, 4, false},    {{"uint", "uint32"}, 4, false},
+                    {{"float", "float32"}, 4, true}, {{"double", "float64"}, 8, true}};
       Property p;
       p.name = name;
       for (const auto& t : kTypes) {

@@ -4,4 +4,6 @@ target_sources(vantage_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/polynomial.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gimbal.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/horizon.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/gain.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/planners.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/planner.cpp)
