@@ -13,5 +13,6 @@ struct ExitCode {
 };
 
 void RegisterVersionCommand(CLI::App& app, ExitCode& exit_code);
+void RegisterPlanCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace vantage::cli

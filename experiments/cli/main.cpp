@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   vantage::cli::ExitCode exit_code;
   vantage::cli::RegisterVersionCommand(app, exit_code);
+  vantage::cli::RegisterPlanCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,1 +1,2 @@
 # One file per CLI subcommand: target_sources(vantage PRIVATE cli/<name>_command.cpp).
+target_sources(vantage PRIVATE cli/plan_command.cpp)

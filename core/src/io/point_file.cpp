@@ -59,7 +59,8 @@ StatusOr<std::vector<MapPoint>> ReadPointCsv(const std::string& path) {
   std::vector<MapPoint> points;
   std::set<std::uint64_t> ids;
   bool has_id_column = false;
-  bool first_record = true;
+  bool first_line = true;    // the only line that may be a header
+  bool first_record = true;  // the first data line fixes whether there is an id column
   std::string line;
   long line_no = 0;
   while (std::getline(in, line)) {
@@ -69,10 +70,9 @@ StatusOr<std::vector<MapPoint>> ReadPointCsv(const std::string& path) {
     if (first == std::string::npos || line[first] == '#') continue;
     const std::vector<std::string> f = Fields(line);
     double probe = 0.0;
-    if (first_record && !f.empty() && !ParseDouble(f[0], &probe)) {
-      first_record = false;  // header line
-      continue;
-    }
+    const bool header = first_line && !f.empty() && !ParseDouble(f[0], &probe);
+    first_line = false;
+    if (header) continue;
     if (f.size() != 3 && f.size() != 4) {
       return Status::ParseError(Where(path, line_no) + "expected 3 or 4 fields (x,y,z[,id]), got " +
                                 std::to_string(f.size()));

@@ -1,0 +1,212 @@
+#include "vantage/experiments/planner_factory.h"
+
+#include <charconv>
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "vantage/planning/planners.h"
+#include "vantage/solvers/registry.h"
+
+namespace vantage {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+// The paper's solver (Eq. 23-25).
+constexpr const char* kDefaultSolver = "gd";
+constexpr const char* kSolverParamPrefix = "solver.";
+
+// Reads typed values from the parameter map and remembers which keys were used.
+class ParamReader {
+ public:
+  explicit ParamReader(const PlannerParams& params) : params_(params) {}
+
+  Status Double(const std::string& key, double* out, double scale = 1.0) {
+    auto it = Find(key);
+    if (it == params_.end()) return Status::Ok();
+    double v = 0.0;
+    const std::string& s = it->second;
+    auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v)) {
+      return Status::InvalidArgument("planner option '" + key + "': '" + s +
+                                     "' is not a finite number");
+    }
+    *out = v * scale;
+    return Status::Ok();
+  }
+  template <typename Int>
+  Status Integer(const std::string& key, Int* out) {
+    auto it = Find(key);
+    if (it == params_.end()) return Status::Ok();
+    Int v{};
+    const std::string& s = it->second;
+    auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
+      return Status::InvalidArgument("planner option '" + key + "': '" + s + "' is not an integer");
+    }
+    *out = v;
+    return Status::Ok();
+  }
+  Status Bool(const std::string& key, bool* out) {
+    auto it = Find(key);
+    if (it == params_.end()) return Status::Ok();
+    if (it->second == "true" || it->second == "1") {
+      *out = true;
+    } else if (it->second == "false" || it->second == "0") {
+      *out = false;
+    } else {
+      return Status::InvalidArgument("planner option '" + key + "': '" + it->second +
+                                     "' is not true/false");
+    }
+    return Status::Ok();
+  }
+  // One of `choices` (name → enumerator).
+  template <typename E>
+  Status Choice(const std::string& key, const std::map<std::string, E>& choices, E* out) {
+    auto it = Find(key);
+    if (it == params_.end()) return Status::Ok();
+    auto c = choices.find(it->second);
+    if (c == choices.end()) {
+      std::string names;
+      for (const auto& [n, e] : choices) names += (names.empty() ? "" : "|") + n;
+      return Status::InvalidArgument("planner option '" + key + "': '" + it->second +
+                                     "' is not one of " + names);
+    }
+    *out = c->second;
+    return Status::Ok();
+  }
+  std::string String(const std::string& key, std::string fallback) {
+    auto it = Find(key);
+    return it == params_.end() ? fallback : it->second;
+  }
+  // Solver parameters: every "solver.<key>".
+  SolverParams SolverParameters() {
+    SolverParams out;
+    for (const auto& [k, v] : params_) {
+      if (k.rfind(kSolverParamPrefix, 0) == 0) {
+        used_.insert(k);
+        out[k.substr(std::string(kSolverParamPrefix).size())] = v;
+      }
+    }
+    return out;
+  }
+  Status CheckAllUsed(std::string_view planner) const {
+    for (const auto& [k, v] : params_) {
+      if (!used_.count(k)) {
+        return Status::InvalidArgument("unknown option '" + k + "' for planner '" +
+                                       std::string(planner) + "'");
+      }
+    }
+    return Status::Ok();
+  }
+
+ private:
+  PlannerParams::const_iterator Find(const std::string& key) {
+    auto it = params_.find(key);
+    if (it != params_.end()) used_.insert(key);
+    return it;
+  }
+  const PlannerParams& params_;
+  std::set<std::string> used_;
+};
+
+Status ReadCommon(ParamReader& r, PlannerCommonOptions* c) {
+  VANTAGE_RETURN_IF_ERROR(r.Double("sampling.min_radius", &c->sampling.min_radius));
+  VANTAGE_RETURN_IF_ERROR(r.Double("sampling.radius_step", &c->sampling.radius_step));
+  VANTAGE_RETURN_IF_ERROR(r.Integer("sampling.num_anchor_points", &c->sampling.num_anchor_points));
+  VANTAGE_RETURN_IF_ERROR(r.Integer("sampling.num_samples", &c->sampling.num_samples));
+  VANTAGE_RETURN_IF_ERROR(r.Double("sampling.angle_step_deg", &c->sampling.angle_step, kDegToRad));
+  VANTAGE_RETURN_IF_ERROR(r.Double("gain.neighborhood_radius", &c->gain.neighborhood_radius));
+  VANTAGE_RETURN_IF_ERROR(r.Double("gain.motion_penalty", &c->gain.motion_penalty));
+  VANTAGE_RETURN_IF_ERROR(r.Choice<GainNormalization>(
+      "gain.normalization",
+      {{"none", GainNormalization::kNone}, {"max", GainNormalization::kMaxInformation}},
+      &c->gain.normalization));
+  VANTAGE_RETURN_IF_ERROR(r.Double("gain.surface_search_radius", &c->gain.surface_search_radius));
+  VANTAGE_RETURN_IF_ERROR(r.Double("gimbal.mount_x", &c->gimbal.mount_offset.x()));
+  VANTAGE_RETURN_IF_ERROR(r.Double("gimbal.mount_y", &c->gimbal.mount_offset.y()));
+  VANTAGE_RETURN_IF_ERROR(r.Double("gimbal.mount_z", &c->gimbal.mount_offset.z()));
+  VANTAGE_RETURN_IF_ERROR(r.Double("gimbal.min_yaw_deg", &c->gimbal.min_yaw, kDegToRad));
+  VANTAGE_RETURN_IF_ERROR(r.Double("gimbal.max_yaw_deg", &c->gimbal.max_yaw, kDegToRad));
+  VANTAGE_RETURN_IF_ERROR(r.Double("gimbal.min_pitch_deg", &c->gimbal.min_pitch, kDegToRad));
+  VANTAGE_RETURN_IF_ERROR(r.Double("gimbal.max_pitch_deg", &c->gimbal.max_pitch, kDegToRad));
+  VANTAGE_RETURN_IF_ERROR(r.Double("fallback_distance", &c->fallback_distance));
+  VANTAGE_RETURN_IF_ERROR(r.Double("prediction_time_step", &c->prediction_time_step));
+  return Status::Ok();
+}
+
+}  // namespace
+
+std::vector<std::string> PlannerNames() {
+  return {"pas", "usv", "mst", "rsdt", "iglov"};
+}
+
+StatusOr<std::unique_ptr<Planner>> CreatePlanner(std::string_view name,
+                                                 const PlannerParams& params) {
+  ParamReader r(params);
+  if (name == "pas") {
+    PasOptions o;
+    VANTAGE_RETURN_IF_ERROR(ReadCommon(r, &o.common));
+    VANTAGE_RETURN_IF_ERROR(r.CheckAllUsed(name));
+    return CreatePasPlanner(o);
+  }
+  if (name == "usv") {
+    UsvOptions o;
+    VANTAGE_RETURN_IF_ERROR(ReadCommon(r, &o.common));
+    VANTAGE_RETURN_IF_ERROR(r.Integer("num_yaws", &o.num_yaws));
+    VANTAGE_RETURN_IF_ERROR(r.Double("horizontal_fov_deg", &o.horizontal_fov, kDegToRad));
+    VANTAGE_RETURN_IF_ERROR(r.Double("vertical_fov_deg", &o.vertical_fov, kDegToRad));
+    VANTAGE_RETURN_IF_ERROR(r.Double("max_range", &o.max_range));
+    VANTAGE_RETURN_IF_ERROR(r.CheckAllUsed(name));
+    return CreateUsvPlanner(o);
+  }
+  if (name == "mst") {
+    MstOptions o;
+    VANTAGE_RETURN_IF_ERROR(ReadCommon(r, &o.common));
+    VANTAGE_RETURN_IF_ERROR(r.Integer("num_samples", &o.num_samples));
+    VANTAGE_RETURN_IF_ERROR(r.Double("max_distance", &o.max_distance));
+    VANTAGE_RETURN_IF_ERROR(r.Integer("seed", &o.seed));
+    VANTAGE_RETURN_IF_ERROR(r.CheckAllUsed(name));
+    return CreateMstPlanner(o);
+  }
+  if (name == "rsdt") {
+    RsdtOptions o;
+    VANTAGE_RETURN_IF_ERROR(ReadCommon(r, &o.common));
+    VANTAGE_RETURN_IF_ERROR(r.CheckAllUsed(name));
+    return CreateRsdtPlanner(o);
+  }
+  if (name == "iglov") {
+    IglovOptions o;
+    VANTAGE_RETURN_IF_ERROR(ReadCommon(r, &o.common));
+    VANTAGE_RETURN_IF_ERROR(r.Integer("degree", &o.polynomial.degree));
+    VANTAGE_RETURN_IF_ERROR(r.Choice<PolynomialFitMethod>(
+        "fit",
+        {{"qr", PolynomialFitMethod::kScaledQr}, {"normal", PolynomialFitMethod::kNormalEquations}},
+        &o.polynomial.method));
+    VANTAGE_RETURN_IF_ERROR(r.Choice<BestPointMethod>(
+        "best_point",
+        {{"gradient", BestPointMethod::kGradientAscent}, {"exact", BestPointMethod::kExactRoots}},
+        &o.best_point.method));
+    VANTAGE_RETURN_IF_ERROR(r.Integer("horizon", &o.horizon.horizon_length));
+    VANTAGE_RETURN_IF_ERROR(r.Double("lambda_info", &o.horizon.lambda_info));
+    VANTAGE_RETURN_IF_ERROR(r.Double("lambda_smo", &o.horizon.lambda_smo));
+    VANTAGE_RETURN_IF_ERROR(r.Choice<HorizonVariables>(
+        "variables",
+        {{"angle", HorizonVariables::kAngle}, {"angle-radius", HorizonVariables::kAngleAndRadius}},
+        &o.horizon.variables));
+    VANTAGE_RETURN_IF_ERROR(r.Bool("constrain_gimbal", &o.horizon.constrain_gimbal));
+    VANTAGE_RETURN_IF_ERROR(
+        r.Double("max_angle_change_deg", &o.horizon.max_angle_change, kDegToRad));
+    const std::string solver_name = r.String("solver", kDefaultSolver);
+    const SolverParams solver_params = r.SolverParameters();
+    VANTAGE_RETURN_IF_ERROR(r.CheckAllUsed(name));
+    auto solver = CreateSolver(solver_name, solver_params);
+    if (!solver.ok()) return solver.status();
+    return CreateIglovPlanner(o, std::move(*solver));
+  }
+  std::string names;
+  for (const std::string& n : PlannerNames()) names += (names.empty() ? "" : ", ") + n;
+  return Status::NotFound("unknown planner '" + std::string(name) + "' (known: " + names + ")");
+}
+
+}  // namespace vantage
