@@ -17,5 +17,6 @@ void RegisterTableCommand(CLI::App& app, ExitCode& exit_code);
 void RegisterMapStatsCommand(CLI::App& app, ExitCode& exit_code);
 void RegisterApeCommand(CLI::App& app, ExitCode& exit_code);  // metrics_command.cpp
 void RegisterRpeCommand(CLI::App& app, ExitCode& exit_code);
+void RegisterPlanCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace vantage::cli

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   vantage::cli::RegisterMapStatsCommand(app, exit_code);
   vantage::cli::RegisterApeCommand(app, exit_code);
   vantage::cli::RegisterRpeCommand(app, exit_code);
+  vantage::cli::RegisterPlanCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

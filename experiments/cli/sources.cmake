@@ -2,3 +2,4 @@
 target_sources(vantage PRIVATE cli/table_command.cpp)
 target_sources(vantage PRIVATE cli/map_command.cpp)
 target_sources(vantage PRIVATE cli/metrics_command.cpp)
+target_sources(vantage PRIVATE cli/plan_command.cpp)
