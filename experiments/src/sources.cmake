@@ -1,1 +1,10 @@
 # Experiment sources, listed relative to experiments/.
+target_sources(vantage_experiments PRIVATE
+  src/sim/gimbal.cpp
+  src/sim/observer.cpp
+  src/sim/robot.cpp
+  src/sim/simulator.cpp
+  src/sim/terrain.cpp
+  src/sim/trajectory.cpp
+  src/sim/world.cpp
+  src/sim/world_config.cpp)

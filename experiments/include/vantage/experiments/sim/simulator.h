@@ -1,0 +1,97 @@
+#pragma once
+// Simulator: steps robot + gimbal at the control rate and renders camera Frames.
+//
+// Time runs in control periods of dt = 1 / gimbal.control_rate (100 Hz). Camera frame k is
+// exposed at t_k = k / camera_rate (15 Hz); t_k generally falls between control ticks, and the
+// frame uses the exact robot state at t_k (a pure function of time) and the gimbal angles
+// propagated from the last tick at its constant rate. The camera twist for motion blur is the
+// finite difference of the camera pose over the exposure [t_k - exposure, t_k].
+// The gimbal command set with CommandGimbal() takes effect at the next control tick.
+//
+// Ground truth (camera and base poses, true landmark ids) is returned beside the Frame for the
+// evaluation only; Frame itself carries only what a real sensor gives.
+//
+//   StatusOr<Simulator> sim = Simulator::Create(&world, path, SimulatorOptions{});
+//   while (!sim->Done()) {
+//     StatusOr<SimulatedFrame> f = sim->NextFrame();
+//     slam.Track(f->observation.frame);
+//     sim->CommandGimbal(plan.yaw, plan.pitch);
+//   }
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "vantage/common/status.h"
+#include "vantage/experiments/sim/gimbal.h"
+#include "vantage/experiments/sim/observer.h"
+#include "vantage/experiments/sim/robot.h"
+#include "vantage/experiments/sim/trajectory.h"
+#include "vantage/experiments/sim/world.h"
+
+namespace vantage::sim {
+
+struct SimulatorOptions {
+  double camera_rate = 15.0;  // [Hz]: a typical RGB-D rate for ORB-SLAM2 runs at 640x480
+  std::uint64_t seed = 1;     // robot vibration and camera noise streams derive from it
+  RobotOptions robot;
+  GimbalOptions gimbal;
+  ObserverOptions observer;
+  double initial_yaw = 0.0;    // initial gimbal command and state [rad]
+  double initial_pitch = 0.2;  // ~11° down: ground from ~2 m to the horizon in view
+  bool IsValid(std::string* error) const;
+};
+
+struct SimulatedFrame {
+  Observation observation;  // observation.frame goes to the SLAM
+  // Ground truth, for evaluation only.
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
+  BaseState base;
+  GimbalState gimbal;
+  CameraTwist twist;
+};
+
+class Simulator {
+ public:
+  // `world` must outlive the simulator. Errors: invalid options, a path leaving the bounds.
+  static StatusOr<Simulator> Create(const World* world, Polyline path,
+                                    const SimulatorOptions& options);
+
+  // True once the next frame time is past the end of the path.
+  bool Done() const;
+  // Advances the control loop to the next camera frame and renders it.
+  StatusOr<SimulatedFrame> NextFrame();
+  void CommandGimbal(double yaw, double pitch) { gimbal_.Command(yaw, pitch); }
+
+  double time() const { return tick_ * dt_; }
+  int next_frame_index() const { return frame_index_; }
+  double Duration() const { return robot_->Duration(); }
+  const World& world() const { return *world_; }
+  const Polyline& path() const { return *path_; }
+  const Gimbal& gimbal() const { return gimbal_; }
+  const Robot& robot() const { return *robot_; }
+  const Observer& observer() const { return observer_; }
+  const SimulatorOptions& options() const { return options_; }
+
+ private:
+  Simulator(const World* world, Polyline path, const SimulatorOptions& options);
+  // Gimbal joints at time t, linear between the last two ticks (exact: constant rate within a
+  // period; extrapolated for t slightly before the previous tick, e.g. exposure start).
+  GimbalState GimbalAt(double time) const;
+  Eigen::Isometry3d CameraPoseAt(double time) const;
+
+  const World* world_;
+  std::unique_ptr<Polyline> path_;  // stable address for robot_
+  SimulatorOptions options_;
+  std::unique_ptr<Robot> robot_;
+  Gimbal gimbal_;
+  Observer observer_;
+  double dt_;
+  long tick_ = 0;                // control ticks done; gimbal state is at time tick_ * dt_
+  GimbalState previous_gimbal_;  // state at (tick_ - 1) * dt_
+  int frame_index_ = 0;
+};
+
+}  // namespace vantage::sim

@@ -1,0 +1,67 @@
+#pragma once
+// World files (configs/worlds/*.yaml): a world plus the robot's baseline trajectory.
+//
+// Schema (every key documented with its default in docs/simulation.md):
+//
+//   world:
+//     name: sim1
+//     seed: 1
+//     bounds: {min: [-25, -18], max: [25, 18]}
+//     background: grass                      # grass | textureless | water
+//     surfaces:
+//       grass: {density: 20.0, texture: [0.5, 1.0]}
+//       textureless: {density: 0.3, texture: [0.05, 0.3]}
+//     terrain: {type: rough, base_height: 0, amplitude: 0.15, wavelength: 6, components: 6,
+//               hills: [{center: [0, 5], height: 1, radius: 1.5}]}
+//     regions:
+//       - {name: pool_w, surface: water, priority: 1, disc: {center: [-6, 0], radius: 5}}
+//       - {name: pad, surface: textureless, polygon: [[0, 0], [4, 0], [4, 4]]}
+//     objects:
+//       - {name: oak, type: tree, position: [0, 0], trunk_radius: 0.25, trunk_height: 2.5,
+//          crown_radius: 1.8, density: 20, texture: [0.6, 1.0]}
+//       - {name: s1, type: stele, position: [3, 3], size: [1, 0.3, 2], yaw: 0.5}
+//   trajectory:
+//     closed: true
+//     positive_offset_side: right            # side that a positive offset Delta moves to
+//     offsets: [0.6, 0.3, 0, -0.3, -0.6]     # the study's offsets (optional)
+//     waypoints: [[-13, -6.5], [13, -6.5], ...]
+//
+// Errors (unknown key, wrong type, out-of-range value, missing required key, a trajectory or
+// offset trajectory leaving the bounds) are Status values whose message reads
+//   "<file>:<line>: <key.path>: <what>", e.g. "sim1.yaml:12: world.terrain.amplitude: must be
+//   >= 0 (got -1)".
+//
+//   StatusOr<WorldConfig> c = LoadWorldConfig("configs/worlds/sim1.yaml");
+//   StatusOr<World> w = World::Create(c->world);
+//   StatusOr<Polyline> path = c->TrajectoryWithOffset(-0.6);
+
+#include <string>
+#include <vector>
+
+#include "vantage/common/status.h"
+#include "vantage/experiments/sim/trajectory.h"
+#include "vantage/experiments/sim/world.h"
+
+namespace vantage::sim {
+
+struct WorldConfig {
+  std::string source;  // file name (or the name given to LoadWorldConfigFromString)
+  WorldOptions world;
+  Polyline baseline;
+  OffsetSide positive_offset_side = OffsetSide::kLeft;
+  std::vector<double> offsets;  // [m]
+
+  // The baseline moved by delta towards positive_offset_side; error if it leaves the bounds.
+  StatusOr<Polyline> TrajectoryWithOffset(double delta) const;
+};
+
+StatusOr<WorldConfig> LoadWorldConfig(const std::string& path);
+// `source_name` stands in for the file name in error messages.
+StatusOr<WorldConfig> LoadWorldConfigFromString(const std::string& yaml,
+                                                const std::string& source_name);
+
+// Error if any vertex of `path` lies outside the world bounds (the path is piecewise linear and
+// the bounds convex, so checking vertices suffices).
+Status CheckPathInBounds(const Polyline& path, const WorldOptions& world, const std::string& what);
+
+}  // namespace vantage::sim

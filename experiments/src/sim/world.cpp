@@ -1,0 +1,427 @@
+#include "vantage/experiments/sim/world.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+
+#include "random.h"
+
+namespace vantage::sim {
+namespace {
+
+// The crown sphere centre sits this fraction of the crown radius above the trunk top, so the
+// crown overlaps the trunk like a real tree's.
+constexpr double kCrownCentreAboveTrunk = 0.7;
+
+bool Fail(std::string* error, const std::string& message) {
+  if (error) *error = message;
+  return false;
+}
+
+// Ray p(t) = o + t d (|d| = 1) against shapes: the parameter interval [t_in, t_out] inside the
+// shape, or false.
+bool RaySphere(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& c,
+               double r, double* t_in, double* t_out) {
+  const Eigen::Vector3d oc = o - c;
+  const double b = oc.dot(d);
+  const double disc = b * b - (oc.squaredNorm() - r * r);
+  if (disc <= 0.0) return false;
+  const double s = std::sqrt(disc);
+  *t_in = -b - s;
+  *t_out = -b + s;
+  return true;
+}
+
+bool RayVerticalCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                         const Eigen::Vector2d& axis_xy, double r, double z_min, double z_max,
+                         double* t_in, double* t_out) {
+  // Lateral: |(o + t d)_xy - axis|^2 <= r^2.
+  const Eigen::Vector2d oc = o.head<2>() - axis_xy;
+  const Eigen::Vector2d dxy = d.head<2>();
+  const double a = dxy.squaredNorm();
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  if (a > 0.0) {
+    const double b = oc.dot(dxy);
+    const double disc = b * b - a * (oc.squaredNorm() - r * r);
+    if (disc <= 0.0) return false;
+    const double s = std::sqrt(disc);
+    lo = (-b - s) / a;
+    hi = (-b + s) / a;
+  } else if (oc.squaredNorm() > r * r) {
+    return false;
+  }
+  // Caps: z_min <= o_z + t d_z <= z_max.
+  if (d.z() != 0.0) {
+    double t0 = (z_min - o.z()) / d.z(), t1 = (z_max - o.z()) / d.z();
+    if (t0 > t1) std::swap(t0, t1);
+    lo = std::max(lo, t0);
+    hi = std::min(hi, t1);
+  } else if (o.z() < z_min || o.z() > z_max) {
+    return false;
+  }
+  if (lo >= hi) return false;
+  *t_in = lo;
+  *t_out = hi;
+  return true;
+}
+
+// Axis-aligned box in its local frame: slab test.
+bool RayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& half,
+            double* t_in, double* t_out) {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] != 0.0) {
+      double t0 = (-half[i] - o[i]) / d[i], t1 = (half[i] - o[i]) / d[i];
+      if (t0 > t1) std::swap(t0, t1);
+      lo = std::max(lo, t0);
+      hi = std::min(hi, t1);
+    } else if (std::abs(o[i]) > half[i]) {
+      return false;
+    }
+  }
+  if (lo >= hi) return false;
+  *t_in = lo;
+  *t_out = hi;
+  return true;
+}
+
+Eigen::Vector3d CrownCentre(const ObjectSpec& o, double base_z) {
+  return {o.position.x(), o.position.y(),
+          base_z + o.trunk_height + kCrownCentreAboveTrunk * o.crown_radius};
+}
+
+// Stele frame: world <- stele, origin at the box centre.
+Eigen::Isometry3d StelePose(const ObjectSpec& o, double base_z) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(o.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(o.position.x(), o.position.y(), base_z + 0.5 * o.size.z());
+  return T;
+}
+
+double ObjectSurfaceArea(const ObjectSpec& o) {
+  if (o.kind == ObjectKind::kTree)
+    return 2.0 * M_PI * o.trunk_radius * o.trunk_height +
+           4.0 * M_PI * o.crown_radius * o.crown_radius;
+  const Eigen::Vector3d& s = o.size;  // four sides and the top (the bottom is on the ground)
+  return 2.0 * (s.x() * s.z() + s.y() * s.z()) + s.x() * s.y();
+}
+
+double Uniform(std::mt19937_64& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+}  // namespace
+
+const char* SurfaceClassName(SurfaceClass c) {
+  switch (c) {
+    case SurfaceClass::kGrass:
+      return "grass";
+    case SurfaceClass::kTextureless:
+      return "textureless";
+    case SurfaceClass::kWater:
+      return "water";
+    case SurfaceClass::kObject:
+      return "object";
+  }
+  return "unknown";
+}
+
+std::optional<SurfaceClass> ParseGroundSurfaceClass(const std::string& name) {
+  if (name == "grass") return SurfaceClass::kGrass;
+  if (name == "textureless") return SurfaceClass::kTextureless;
+  if (name == "water") return SurfaceClass::kWater;
+  return std::nullopt;
+}
+
+bool SurfaceModel::IsValid(std::string* error) const {
+  if (!std::isfinite(density) || density < 0.0) return Fail(error, "density must be >= 0");
+  if (!(texture_min >= 0.0 && texture_min <= texture_max && texture_max <= 1.0))
+    return Fail(error, "texture range must satisfy 0 <= min <= max <= 1");
+  return true;
+}
+
+bool Region::Contains(const Eigen::Vector2d& p) const {
+  if (disc) return (p - disc->center).squaredNorm() <= disc->radius * disc->radius;
+  // Even-odd crossing test.
+  bool inside = false;
+  const std::size_t n = polygon.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+      inside = !inside;
+  }
+  return inside;
+}
+
+bool Region::IsValid(std::string* error) const {
+  if (surface == SurfaceClass::kObject) return Fail(error, "surface must be a ground class");
+  if (disc.has_value() == !polygon.empty())
+    return Fail(error, "exactly one of disc or polygon must be given");
+  if (disc) {
+    if (!disc->center.allFinite() || !(disc->radius > 0.0) || !std::isfinite(disc->radius))
+      return Fail(error, "disc radius must be > 0 and centre finite");
+  } else {
+    if (polygon.size() < 3) return Fail(error, "polygon needs >= 3 vertices");
+    for (const auto& v : polygon)
+      if (!v.allFinite()) return Fail(error, "polygon vertices must be finite");
+  }
+  return true;
+}
+
+bool ObjectSpec::IsValid(std::string* error) const {
+  if (!position.allFinite()) return Fail(error, "position must be finite");
+  if (kind == ObjectKind::kTree) {
+    if (!(trunk_radius > 0.0 && trunk_height > 0.0 && crown_radius > 0.0) ||
+        !std::isfinite(trunk_radius + trunk_height + crown_radius))
+      return Fail(error, "trunk_radius, trunk_height, crown_radius must be > 0");
+  } else {
+    if (!(size.minCoeff() > 0.0) || !size.allFinite())
+      return Fail(error, "size components must be > 0");
+    if (!std::isfinite(yaw)) return Fail(error, "yaw must be finite");
+  }
+  return model.IsValid(error);
+}
+
+bool WorldOptions::IsValid(std::string* error) const {
+  if (!bounds_min.allFinite() || !bounds_max.allFinite() ||
+      !(bounds_min.array() < bounds_max.array()).all())
+    return Fail(error, "bounds: min must be < max (finite)");
+  if (background == SurfaceClass::kObject) return Fail(error, "background must be a ground class");
+  std::string e;
+  if (!grass.IsValid(&e)) return Fail(error, "surfaces.grass: " + e);
+  if (!textureless.IsValid(&e)) return Fail(error, "surfaces.textureless: " + e);
+  if (!terrain.IsValid(&e)) return Fail(error, "terrain: " + e);
+  for (std::size_t i = 0; i < regions.size(); ++i)
+    if (!regions[i].IsValid(&e)) return Fail(error, "regions[" + std::to_string(i) + "]: " + e);
+  for (std::size_t i = 0; i < objects.size(); ++i)
+    if (!objects[i].IsValid(&e)) return Fail(error, "objects[" + std::to_string(i) + "]: " + e);
+  for (std::size_t i = 0; i < fixed_landmarks.size(); ++i) {
+    const Landmark& l = fixed_landmarks[i];
+    if (!l.position.allFinite() || !l.normal.allFinite() || !(l.normal.norm() > 0.0) ||
+        !(l.texture >= 0.0 && l.texture <= 1.0))
+      return Fail(error, "fixed_landmarks[" + std::to_string(i) +
+                             "]: finite position, non-zero normal, texture in [0, 1] required");
+  }
+  if (!(index_cell_size > 0.0) || !std::isfinite(index_cell_size))
+    return Fail(error, "index_cell_size must be > 0");
+  return true;
+}
+
+StatusOr<World> World::Create(const WorldOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error))
+    return Status::InvalidArgument("world '" + options.name + "': " + error);
+  StatusOr<HeightField> terrain = HeightField::Create(options.terrain, options.seed);
+  if (!terrain.ok()) return terrain.status();
+
+  const Eigen::Vector2d extent = options.bounds_max - options.bounds_min;
+  const double area = extent.x() * extent.y();
+  double expected = (options.grass.density + options.textureless.density) * area;
+  for (const ObjectSpec& o : options.objects) expected += o.model.density * ObjectSurfaceArea(o);
+  if (expected > static_cast<double>(options.max_landmarks)) {
+    std::ostringstream m;
+    m << "world '" << options.name << "': ~" << expected << " landmarks expected, more than "
+      << "max_landmarks = " << options.max_landmarks;
+    return Status::InvalidArgument(m.str());
+  }
+
+  World w;
+  w.options_ = options;
+  w.terrain_ = std::move(*terrain);
+
+  // Ground classes: thinned homogeneous Poisson processes over the bounds.
+  const struct {
+    SurfaceClass surface;
+    const SurfaceModel* model;
+    std::uint64_t stream;
+  } ground[] = {{SurfaceClass::kGrass, &options.grass, internal::kGrassStream},
+                {SurfaceClass::kTextureless, &options.textureless, internal::kTexturelessStream}};
+  for (const auto& g : ground) {
+    if (g.model->density <= 0.0) continue;
+    std::mt19937_64 rng(internal::MixSeed(options.seed, g.stream));
+    const long n = std::poisson_distribution<long>(g.model->density * area)(rng);
+    for (long i = 0; i < n; ++i) {
+      const Eigen::Vector2d xy(Uniform(rng, options.bounds_min.x(), options.bounds_max.x()),
+                               Uniform(rng, options.bounds_min.y(), options.bounds_max.y()));
+      const double texture = Uniform(rng, g.model->texture_min, g.model->texture_max);
+      if (w.SurfaceAt(xy) != g.surface) continue;
+      Landmark l;
+      l.position = Eigen::Vector3d(xy.x(), xy.y(), w.terrain_.Height(xy.x(), xy.y()));
+      l.normal = w.terrain_.Normal(xy.x(), xy.y());
+      l.texture = texture;
+      l.surface = g.surface;
+      w.landmarks_.push_back(l);
+    }
+  }
+
+  // Objects: uniform points on the shapes' surfaces.
+  for (std::size_t k = 0; k < options.objects.size(); ++k) {
+    const ObjectSpec& o = options.objects[k];
+    const double base_z = w.terrain_.Height(o.position.x(), o.position.y());
+    w.object_base_heights_.push_back(base_z);
+    if (o.model.density <= 0.0) continue;
+    std::mt19937_64 rng(internal::MixSeed(options.seed, internal::kObjectStreamBase + k));
+    const long n = std::poisson_distribution<long>(o.model.density * ObjectSurfaceArea(o))(rng);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    const double area_total = ObjectSurfaceArea(o);
+    for (long i = 0; i < n; ++i) {
+      Landmark l;
+      l.surface = SurfaceClass::kObject;
+      l.object_index = static_cast<int>(k);
+      const double pick = Uniform(rng, 0.0, area_total);
+      if (o.kind == ObjectKind::kTree) {
+        const double trunk_area = 2.0 * M_PI * o.trunk_radius * o.trunk_height;
+        if (pick < trunk_area) {
+          const double phi = Uniform(rng, 0.0, 2.0 * M_PI);
+          const double z = Uniform(rng, 0.0, o.trunk_height);
+          l.normal = Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0);
+          l.position = Eigen::Vector3d(o.position.x(), o.position.y(), base_z + z) +
+                       o.trunk_radius * l.normal;
+        } else {
+          Eigen::Vector3d u(gauss(rng), gauss(rng), gauss(rng));
+          while (u.squaredNorm() == 0.0) u = Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+          l.normal = u.normalized();
+          l.position = CrownCentre(o, base_z) + o.crown_radius * l.normal;
+        }
+      } else {
+        const Eigen::Vector3d h = 0.5 * o.size;
+        const double side_x = o.size.x() * o.size.z();  // faces with normal ±y
+        const double side_y = o.size.y() * o.size.z();  // faces with normal ±x
+        const double a = Uniform(rng, 0.0, 1.0), b = Uniform(rng, 0.0, 1.0);
+        Eigen::Vector3d p_local, n_local;
+        if (pick < 2.0 * side_x) {
+          const double sign = pick < side_x ? 1.0 : -1.0;
+          p_local = Eigen::Vector3d((2 * a - 1) * h.x(), sign * h.y(), (2 * b - 1) * h.z());
+          n_local = Eigen::Vector3d(0, sign, 0);
+        } else if (pick < 2.0 * side_x + 2.0 * side_y) {
+          const double sign = pick < 2.0 * side_x + side_y ? 1.0 : -1.0;
+          p_local = Eigen::Vector3d(sign * h.x(), (2 * a - 1) * h.y(), (2 * b - 1) * h.z());
+          n_local = Eigen::Vector3d(sign, 0, 0);
+        } else {
+          p_local = Eigen::Vector3d((2 * a - 1) * h.x(), (2 * b - 1) * h.y(), h.z());
+          n_local = Eigen::Vector3d::UnitZ();
+        }
+        const Eigen::Isometry3d T = StelePose(o, base_z);
+        l.position = T * p_local;
+        l.normal = T.linear() * n_local;
+      }
+      l.texture = Uniform(rng, o.model.texture_min, o.model.texture_max);
+      w.landmarks_.push_back(l);
+    }
+  }
+  for (Landmark l : options.fixed_landmarks) {
+    l.normal.normalize();
+    l.object_index = -1;
+    w.landmarks_.push_back(l);
+  }
+  for (std::size_t i = 0; i < w.landmarks_.size(); ++i) w.landmarks_[i].id = i + 1;
+  w.BuildIndex();
+  return w;
+}
+
+const Landmark* World::FindLandmark(std::uint64_t id) const {
+  if (id == 0 || id > landmarks_.size()) return nullptr;
+  return &landmarks_[id - 1];
+}
+
+SurfaceClass World::SurfaceAt(const Eigen::Vector2d& xy) const {
+  const Region* best = nullptr;
+  for (const Region& r : options_.regions)
+    if ((best == nullptr || r.priority >= best->priority) && r.Contains(xy)) best = &r;
+  return best ? best->surface : options_.background;
+}
+
+bool World::InBounds(const Eigen::Vector2d& xy) const {
+  return (xy.array() >= options_.bounds_min.array()).all() &&
+         (xy.array() <= options_.bounds_max.array()).all();
+}
+
+void World::BuildIndex() {
+  const Eigen::Vector2d extent = options_.bounds_max - options_.bounds_min;
+  cols_ = std::max(1, static_cast<int>(std::ceil(extent.x() / options_.index_cell_size)));
+  rows_ = std::max(1, static_cast<int>(std::ceil(extent.y() / options_.index_cell_size)));
+  cells_.assign(static_cast<std::size_t>(cols_) * rows_, {});
+  for (std::size_t i = 0; i < landmarks_.size(); ++i) {
+    const Eigen::Vector2d rel = landmarks_[i].position.head<2>() - options_.bounds_min;
+    const int cx = std::clamp(static_cast<int>(rel.x() / options_.index_cell_size), 0, cols_ - 1);
+    const int cy = std::clamp(static_cast<int>(rel.y() / options_.index_cell_size), 0, rows_ - 1);
+    cells_[static_cast<std::size_t>(cy) * cols_ + cx].push_back(static_cast<std::uint32_t>(i));
+  }
+}
+
+void World::ForEachLandmarkNear(const Eigen::Vector2d& center_xy, double radius,
+                                const std::function<void(const Landmark&)>& f) const {
+  const double cell = options_.index_cell_size;
+  const Eigen::Vector2d lo = center_xy - Eigen::Vector2d::Constant(radius) - options_.bounds_min;
+  const Eigen::Vector2d hi = center_xy + Eigen::Vector2d::Constant(radius) - options_.bounds_min;
+  const int x0 = std::clamp(static_cast<int>(std::floor(lo.x() / cell)), 0, cols_ - 1);
+  const int x1 = std::clamp(static_cast<int>(std::floor(hi.x() / cell)), 0, cols_ - 1);
+  const int y0 = std::clamp(static_cast<int>(std::floor(lo.y() / cell)), 0, rows_ - 1);
+  const int y1 = std::clamp(static_cast<int>(std::floor(hi.y() / cell)), 0, rows_ - 1);
+  const double r2 = radius * radius;
+  for (int cy = y0; cy <= y1; ++cy) {
+    for (int cx = x0; cx <= x1; ++cx) {
+      for (std::uint32_t i : cells_[static_cast<std::size_t>(cy) * cols_ + cx]) {
+        const Landmark& l = landmarks_[i];
+        if ((l.position.head<2>() - center_xy).squaredNorm() <= r2) f(l);
+      }
+    }
+  }
+}
+
+bool World::RayOccluded(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double min_step,
+                        double end_margin) const {
+  const Eigen::Vector3d delta = to - from;
+  const double length = delta.norm();
+  const double t_end = length - end_margin;
+  if (t_end <= 0.0) return false;
+  const Eigen::Vector3d d = delta / length;
+  // Objects first (few, cheap): any overlap of the inside interval with [0, t_end].
+  for (std::size_t k = 0; k < options_.objects.size(); ++k) {
+    const ObjectSpec& o = options_.objects[k];
+    const double base_z = object_base_heights_[k];
+    double t_in = 0.0, t_out = 0.0;
+    auto blocks = [&] { return t_in < t_end && t_out > 0.0; };
+    if (o.kind == ObjectKind::kTree) {
+      if (RayVerticalCylinder(from, d, o.position, o.trunk_radius, base_z, base_z + o.trunk_height,
+                              &t_in, &t_out) &&
+          blocks())
+        return true;
+      if (RaySphere(from, d, CrownCentre(o, base_z), o.crown_radius, &t_in, &t_out) && blocks())
+        return true;
+    } else {
+      const Eigen::Isometry3d T_ws = StelePose(o, base_z);
+      const Eigen::Matrix3d R_sw = T_ws.linear().transpose();
+      if (RayBox(R_sw * (from - T_ws.translation()), R_sw * d, 0.5 * o.size, &t_in, &t_out) &&
+          blocks())
+        return true;
+    }
+  }
+  // Terrain: conservative march over the part of [0, t_end] below the terrain's max height.
+  const double h_max = terrain_.MaxHeight();
+  double t = 0.0, t_stop = t_end;
+  if (d.z() < 0.0) {
+    t = std::max(0.0, (h_max - from.z()) / d.z());
+  } else if (d.z() > 0.0) {
+    t_stop = std::min(t_end, (h_max - from.z()) / d.z());
+  } else if (from.z() > h_max) {
+    return false;
+  }
+  const double rate = terrain_.MaxSlope() * d.head<2>().norm() + std::abs(d.z());
+  while (t < t_stop) {
+    const Eigen::Vector3d p = from + t * d;
+    const double clearance = p.z() - terrain_.Height(p.x(), p.y());
+    if (clearance < 0.0) return true;
+    t += rate > 0.0 ? std::max(min_step, clearance / rate) : t_stop - t + min_step;
+  }
+  return false;
+}
+
+}  // namespace vantage::sim

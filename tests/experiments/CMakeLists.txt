@@ -1,0 +1,5 @@
+# vantage::experiments tests. Simulator: sim_*_test.cpp; SLAM estimator: slam_*_test.cpp.
+vantage_add_test(vantage_sim_tests
+  SOURCES sim_world_test.cpp sim_trajectory_test.cpp sim_gimbal_test.cpp
+          sim_observer_test.cpp sim_config_test.cpp sim_simulator_test.cpp
+  LIBS vantage::experiments)

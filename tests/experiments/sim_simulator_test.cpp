@@ -1,0 +1,127 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "vantage/experiments/sim/simulator.h"
+#include "vantage/experiments/sim/world_config.h"
+
+namespace vantage::sim {
+namespace {
+
+struct Scenario {
+  WorldConfig config;
+  World world;
+};
+
+Scenario Load(const std::string& name) {
+  StatusOr<WorldConfig> c =
+      LoadWorldConfig(std::string(VANTAGE_SOURCE_DIR) + "/configs/worlds/" + name);
+  EXPECT_TRUE(c.ok()) << c.status().ToString();
+  StatusOr<World> w = World::Create(c->world);
+  EXPECT_TRUE(w.ok());
+  return {std::move(*c), std::move(*w)};
+}
+
+TEST(SimSimulator, SameSeedGivesBitIdenticalFramesAndPoses) {
+  const Scenario sc = Load("sim2.yaml");
+  SimulatorOptions o;
+  o.seed = 17;
+  StatusOr<Simulator> a = Simulator::Create(&sc.world, sc.config.baseline, o);
+  StatusOr<Simulator> b = Simulator::Create(&sc.world, sc.config.baseline, o);
+  o.seed = 18;
+  StatusOr<Simulator> c = Simulator::Create(&sc.world, sc.config.baseline, o);
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+  bool any_difference_to_c = false;
+  for (int k = 0; k < 40; ++k) {
+    if (k == 20) {  // a gimbal command mid-run, applied identically
+      a->CommandGimbal(0.6, 0.3);
+      b->CommandGimbal(0.6, 0.3);
+      c->CommandGimbal(0.6, 0.3);
+    }
+    StatusOr<SimulatedFrame> fa = a->NextFrame(), fb = b->NextFrame(), fc = c->NextFrame();
+    ASSERT_TRUE(fa.ok() && fb.ok() && fc.ok());
+    const Frame& x = fa->observation.frame;
+    const Frame& y = fb->observation.frame;
+    ASSERT_EQ(x.features.size(), y.features.size());
+    if (k < 20) {  // not during the slew (motion blur)
+      EXPECT_GT(x.features.size(), 30u);
+    }
+    for (std::size_t i = 0; i < x.features.size(); ++i) {
+      EXPECT_EQ(x.features[i].match_id, y.features[i].match_id);
+      EXPECT_EQ(x.features[i].pixel, y.features[i].pixel);
+      EXPECT_EQ(x.features[i].depth, y.features[i].depth);
+    }
+    EXPECT_EQ(x.gimbal_yaw, y.gimbal_yaw);
+    EXPECT_EQ(x.gimbal_pitch, y.gimbal_pitch);
+    EXPECT_EQ(fa->T_world_camera.matrix(), fb->T_world_camera.matrix());
+    any_difference_to_c = any_difference_to_c ||
+                          fc->observation.frame.features.size() != x.features.size() ||
+                          fc->T_world_camera.matrix() != fa->T_world_camera.matrix();
+  }
+  EXPECT_TRUE(any_difference_to_c);
+}
+
+TEST(SimSimulator, FrameTimesCountAndGimbalFollowsCommands) {
+  const Scenario sc = Load("mapping_eval.yaml");
+  SimulatorOptions o;
+  StatusOr<Simulator> sim = Simulator::Create(&sc.world, sc.config.baseline, o);
+  ASSERT_TRUE(sim.ok());
+  int frames = 0;
+  sim->CommandGimbal(0.8, 0.25);
+  double last_yaw = 0.0;
+  while (!sim->Done()) {
+    StatusOr<SimulatedFrame> f = sim->NextFrame();
+    ASSERT_TRUE(f.ok());
+    EXPECT_EQ(f->observation.frame.index, frames);
+    EXPECT_DOUBLE_EQ(f->observation.frame.time, frames / 15.0);
+    // Ground truth consistency: camera = base * mount * gimbal.
+    const Eigen::Isometry3d expected = Gimbal::CameraPose(
+        f->T_world_base, sim->gimbal().MountPose(), f->gimbal.yaw, f->gimbal.pitch);
+    EXPECT_NEAR((expected.matrix() - f->T_world_camera.matrix()).norm(), 0.0, 1e-12);
+    last_yaw = f->observation.frame.gimbal_yaw;
+    ++frames;
+  }
+  EXPECT_EQ(frames, 91);  // t = 0, 1/15, ..., 6 s
+  EXPECT_NEAR(last_yaw, 0.8, 1e-6);
+  EXPECT_FALSE(sim->NextFrame().ok());
+}
+
+TEST(SimSimulator, StabilisationReducesCameraPitchSwingOnRoughTerrain) {
+  const Scenario sc = Load("sim2.yaml");
+  auto swing = [&](bool stabilize) {
+    SimulatorOptions o;
+    o.gimbal.stabilize_pitch = stabilize;
+    o.observer.max_features = 10;  // poses only
+    StatusOr<Simulator> sim = Simulator::Create(&sc.world, sc.config.baseline, o);
+    EXPECT_TRUE(sim.ok());
+    double sum = 0.0, sum2 = 0.0;
+    int n = 0;
+    for (int k = 0; k < 300; ++k) {
+      StatusOr<SimulatedFrame> f = sim->NextFrame();
+      const double elevation = std::asin(f->T_world_camera.linear().col(2).z());
+      if (k < 15) continue;
+      sum += elevation;
+      sum2 += elevation * elevation;
+      ++n;
+    }
+    return std::sqrt(sum2 / n - (sum / n) * (sum / n));
+  };
+  const double off = swing(false), on = swing(true);
+  EXPECT_GT(off, 0.01);  // the rough terrain swings a body-fixed camera by > 0.5°
+  EXPECT_LT(on, 0.25 * off);
+}
+
+TEST(SimSimulator, RejectsPathsOutsideTheWorld) {
+  const Scenario sc = Load("mapping_eval.yaml");
+  StatusOr<Polyline> far = Polyline::Create({{0, 0}, {40, 0}}, false);
+  ASSERT_TRUE(far.ok());
+  StatusOr<Simulator> sim = Simulator::Create(&sc.world, *far, SimulatorOptions{});
+  ASSERT_FALSE(sim.ok());
+  EXPECT_NE(sim.status().message().find("leaves the world bounds"), std::string::npos);
+  SimulatorOptions bad;
+  bad.camera_rate = 0.0;
+  EXPECT_FALSE(Simulator::Create(&sc.world, sc.config.baseline, bad).ok());
+}
+
+}  // namespace
+}  // namespace vantage::sim

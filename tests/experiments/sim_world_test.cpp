@@ -1,0 +1,255 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "vantage/experiments/sim/world.h"
+
+namespace vantage::sim {
+namespace {
+
+// 100 m x 100 m: grass background, a textureless disc and a water disc (disjoint).
+WorldOptions DensityWorld() {
+  WorldOptions o;
+  o.seed = 42;
+  o.bounds_min = {-50, -50};
+  o.bounds_max = {50, 50};
+  o.grass = {2.0, 0.5, 1.0};
+  o.textureless = {0.5, 0.05, 0.3};
+  Region tl;
+  tl.surface = SurfaceClass::kTextureless;
+  tl.disc = Disc{{-20, 0}, 20.0};
+  Region water;
+  water.surface = SurfaceClass::kWater;
+  water.disc = Disc{{25, 25}, 15.0};
+  o.regions = {tl, water};
+  return o;
+}
+
+TEST(SimWorld, PerClassDensityMatchesPoissonExpectation) {
+  StatusOr<World> w = World::Create(DensityWorld());
+  ASSERT_TRUE(w.ok()) << w.status().ToString();
+  const double a_tl = M_PI * 20.0 * 20.0, a_water = M_PI * 15.0 * 15.0;
+  const double a_grass = 100.0 * 100.0 - a_tl - a_water;
+  int grass = 0, textureless = 0, in_water = 0, wrong_class = 0;
+  for (const Landmark& l : w->landmarks()) {
+    const Eigen::Vector2d xy = l.position.head<2>();
+    if ((xy - Eigen::Vector2d(25, 25)).norm() <= 15.0) ++in_water;
+    const bool in_tl = (xy - Eigen::Vector2d(-20, 0)).norm() <= 20.0;
+    if (l.surface == SurfaceClass::kGrass) {
+      ++grass;
+      wrong_class += in_tl;
+      EXPECT_GE(l.texture, 0.5);
+      EXPECT_LE(l.texture, 1.0);
+    } else if (l.surface == SurfaceClass::kTextureless) {
+      ++textureless;
+      wrong_class += !in_tl;
+      EXPECT_LE(l.texture, 0.3);
+    }
+    EXPECT_DOUBLE_EQ(l.position.z(), 0.0);
+  }
+  // Poisson counts: 4 standard deviations.
+  const double e_grass = 2.0 * a_grass, e_tl = 0.5 * a_tl;
+  EXPECT_NEAR(grass, e_grass, 4.0 * std::sqrt(e_grass));
+  EXPECT_NEAR(textureless, e_tl, 4.0 * std::sqrt(e_tl));
+  EXPECT_EQ(in_water, 0);
+  EXPECT_EQ(wrong_class, 0);
+}
+
+TEST(SimWorld, SameSeedSameLandmarksOtherSeedDifferent) {
+  WorldOptions o = DensityWorld();
+  o.bounds_min = {-10, -10};
+  o.bounds_max = {10, 10};
+  StatusOr<World> a = World::Create(o), b = World::Create(o);
+  o.seed = 43;
+  StatusOr<World> c = World::Create(o);
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+  ASSERT_EQ(a->landmarks().size(), b->landmarks().size());
+  for (std::size_t i = 0; i < a->landmarks().size(); ++i) {
+    EXPECT_EQ(a->landmarks()[i].position, b->landmarks()[i].position);
+    EXPECT_EQ(a->landmarks()[i].texture, b->landmarks()[i].texture);
+    EXPECT_EQ(a->landmarks()[i].id, i + 1);
+  }
+  EXPECT_NE(a->landmarks().front().position, c->landmarks().front().position);
+}
+
+TEST(SimWorld, AddingAnObjectDoesNotMoveGroundLandmarks) {
+  WorldOptions o = DensityWorld();
+  o.bounds_min = {-10, -10};
+  o.bounds_max = {10, 10};
+  StatusOr<World> a = World::Create(o);
+  ObjectSpec tree;
+  tree.position = {30, 30};  // far outside: only the id tail changes
+  o.objects.push_back(tree);
+  StatusOr<World> b = World::Create(o);
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_GT(b->landmarks().size(), a->landmarks().size());
+  for (std::size_t i = 0; i < a->landmarks().size(); ++i)
+    EXPECT_EQ(a->landmarks()[i].position, b->landmarks()[i].position);
+}
+
+TEST(SimWorld, RegionPriorityDecidesOverlaps) {
+  WorldOptions o;
+  Region low, high;
+  low.surface = SurfaceClass::kTextureless;
+  low.priority = 1;
+  low.polygon = {{-2, -2}, {2, -2}, {2, 2}, {-2, 2}};
+  high.surface = SurfaceClass::kWater;
+  high.priority = 2;
+  high.disc = Disc{{2, 0}, 1.0};
+  o.regions = {high, low};  // order must not matter when priorities differ
+  StatusOr<World> w = World::Create(o);
+  ASSERT_TRUE(w.ok());
+  EXPECT_EQ(w->SurfaceAt({0, 0}), SurfaceClass::kTextureless);
+  EXPECT_EQ(w->SurfaceAt({1.8, 0}), SurfaceClass::kWater);
+  EXPECT_EQ(w->SurfaceAt({2.5, 0}), SurfaceClass::kWater);
+  EXPECT_EQ(w->SurfaceAt({5, 5}), SurfaceClass::kGrass);
+}
+
+TEST(SimWorld, TerrainGradientMatchesFiniteDifferencesAndRmsMatchesAmplitude) {
+  TerrainOptions t;
+  t.kind = TerrainKind::kRough;
+  t.amplitude = 0.2;
+  t.wavelength = 5.0;
+  t.hills = {{{1, 2}, 0.7, 1.5}};
+  StatusOr<HeightField> h = HeightField::Create(t, 9);
+  ASSERT_TRUE(h.ok());
+  const double eps = 1e-6;
+  for (double x = -3; x <= 3; x += 1.3) {
+    for (double y = -3; y <= 3; y += 1.7) {
+      const Eigen::Vector2d g = h->Gradient(x, y);
+      EXPECT_NEAR(g.x(), (h->Height(x + eps, y) - h->Height(x - eps, y)) / (2 * eps), 1e-6);
+      EXPECT_NEAR(g.y(), (h->Height(x, y + eps) - h->Height(x, y - eps)) / (2 * eps), 1e-6);
+    }
+  }
+  // RMS of the rough part over a large area (hill-free copy).
+  t.hills.clear();
+  StatusOr<HeightField> r = HeightField::Create(t, 9);
+  ASSERT_TRUE(r.ok());
+  double sum2 = 0.0;
+  int n = 0;
+  for (double x = -200; x <= 200; x += 0.37)
+    for (double y = -200; y <= 200; y += 3.1) {
+      sum2 += r->Height(x, y) * r->Height(x, y);
+      ++n;
+    }
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.2, 0.02);
+}
+
+TEST(SimWorld, LandmarkBehindAHillIsOccludedBesideItIsNot) {
+  WorldOptions o;
+  o.grass.density = 0.0;
+  o.textureless.density = 0.0;
+  o.terrain.hills = {{{5, 0}, 2.0, 0.7}};
+  StatusOr<World> w = World::Create(o);
+  ASSERT_TRUE(w.ok());
+  const Eigen::Vector3d camera(0, 0, 1);
+  EXPECT_TRUE(w->RayOccluded(camera, {9.5, 0, 0}, 0.02, 0.15));
+  EXPECT_FALSE(w->RayOccluded(camera, {9.5, 6, 0}, 0.02, 0.15));
+  // Above the hill top (2 m at x = 5): the ray from z = 1 to z = 4 passes at z = 2.58 > 2.
+  EXPECT_FALSE(w->RayOccluded(camera, {9.5, 0, 4}, 0.02, 0.15));
+}
+
+// The conservative march against an independent dense fixed-step march (2 mm) on rough
+// terrain with hills, for random rays from camera heights to ground and elevated points.
+TEST(SimWorld, TerrainMarchAgreesWithADenseReferenceMarch) {
+  WorldOptions o;
+  o.grass.density = 0.0;
+  o.textureless.density = 0.0;
+  o.terrain.kind = TerrainKind::kRough;
+  o.terrain.amplitude = 0.15;
+  o.terrain.wavelength = 4.0;
+  o.terrain.hills = {{{3, 3}, 0.8, 1.0}, {{-4, 2}, 1.2, 0.6}};
+  StatusOr<World> w = World::Create(o);
+  ASSERT_TRUE(w.ok());
+  const HeightField& h = w->terrain();
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-8.0, 8.0), up(0.0, 1.5);
+  int mismatches = 0, occluded = 0;
+  const int n = 1000;
+  const double margin = 0.15;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d a(u(rng), u(rng)), b(u(rng), u(rng));
+    const Eigen::Vector3d from(a.x(), a.y(), h.Height(a.x(), a.y()) + 0.7);
+    const Eigen::Vector3d to(b.x(), b.y(), h.Height(b.x(), b.y()) + (i % 2 ? 0.0 : up(rng)));
+    const double length = (to - from).norm();
+    bool reference = false;
+    for (double t = 0.0; t < length - margin && !reference; t += 0.002) {
+      const Eigen::Vector3d p = from + t / length * (to - from);
+      reference = p.z() < h.Height(p.x(), p.y());
+    }
+    const bool march = w->RayOccluded(from, to, 0.02, margin);
+    mismatches += march != reference;
+    occluded += reference;
+  }
+  EXPECT_GT(occluded, n / 10);  // the case is not trivial
+  EXPECT_LE(mismatches, n / 200);
+}
+
+TEST(SimWorld, TreeTrunkAndSteleOccludeAndTheirFrontSurfaceIsVisible) {
+  WorldOptions o;
+  o.grass.density = 0.0;
+  o.textureless.density = 0.0;
+  ObjectSpec tree;
+  tree.position = {5, 0};
+  tree.trunk_radius = 0.3;
+  tree.trunk_height = 3.0;
+  tree.crown_radius = 1.0;
+  ObjectSpec stele;
+  stele.kind = ObjectKind::kStele;
+  stele.position = {0, 5};
+  stele.size = {2.0, 0.4, 2.0};
+  o.objects = {tree, stele};
+  StatusOr<World> w = World::Create(o);
+  ASSERT_TRUE(w.ok());
+  const Eigen::Vector3d camera(0, 0, 1);
+  EXPECT_TRUE(w->RayOccluded(camera, {8, 0, 1}, 0.02, 0.15));     // behind the trunk
+  EXPECT_FALSE(w->RayOccluded(camera, {4.7, 0, 1}, 0.02, 0.15));  // trunk front surface
+  EXPECT_TRUE(w->RayOccluded(camera, {5.3, 0, 1}, 0.02, 0.15));   // trunk back surface
+  EXPECT_TRUE(w->RayOccluded(camera, {0, 8, 1}, 0.02, 0.15));     // behind the stele
+  EXPECT_FALSE(w->RayOccluded(camera, {0, 4.8, 1}, 0.02, 0.15));  // stele front face
+  EXPECT_FALSE(w->RayOccluded(camera, {3, 8, 1}, 0.02, 0.15));    // beside the stele
+  // Tree landmarks lie on the trunk or crown surface with outward normals.
+  int on_surface = 0, tree_points = 0;
+  for (const Landmark& l : w->landmarks()) {
+    if (l.object_index != 0) continue;
+    ++tree_points;
+    const double r_trunk = (l.position.head<2>() - Eigen::Vector2d(5, 0)).norm();
+    const double r_crown = (l.position - Eigen::Vector3d(5, 0, 3.7)).norm();
+    on_surface += std::abs(r_trunk - 0.3) < 1e-9 || std::abs(r_crown - 1.0) < 1e-9;
+  }
+  EXPECT_GT(tree_points, 100);
+  EXPECT_EQ(on_surface, tree_points);
+}
+
+TEST(SimWorld, SpatialQueryFindsExactlyTheLandmarksInTheDisc) {
+  WorldOptions o = DensityWorld();
+  o.bounds_min = {-20, -20};
+  o.bounds_max = {20, 20};
+  StatusOr<World> w = World::Create(o);
+  ASSERT_TRUE(w.ok());
+  const Eigen::Vector2d c(3.3, -7.1);
+  std::size_t found = 0;
+  w->ForEachLandmarkNear(c, 6.5, [&](const Landmark&) { ++found; });
+  std::size_t brute = 0;
+  for (const Landmark& l : w->landmarks()) brute += (l.position.head<2>() - c).norm() <= 6.5;
+  EXPECT_EQ(found, brute);
+  EXPECT_GT(found, 0u);
+}
+
+TEST(SimWorld, InvalidOptionsAreRejected) {
+  WorldOptions o;
+  o.bounds_max = {-20, 5};
+  EXPECT_FALSE(World::Create(o).ok());
+  o = WorldOptions{};
+  o.grass.density = -1.0;
+  StatusOr<World> w = World::Create(o);
+  ASSERT_FALSE(w.ok());
+  EXPECT_NE(w.status().message().find("surfaces.grass"), std::string::npos);
+  o = WorldOptions{};
+  o.grass.density = 1e9;
+  EXPECT_FALSE(World::Create(o).ok());  // max_landmarks guard
+}
+
+}  // namespace
+}  // namespace vantage::sim
