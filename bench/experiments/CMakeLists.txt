@@ -1,0 +1,2 @@
+vantage_add_benchmark(vantage_sim_bench SOURCES sim_bench.cpp LIBS vantage::experiments)
+target_compile_definitions(vantage_sim_bench PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
