@@ -39,7 +39,7 @@ struct SimulatorOptions {
   GimbalOptions gimbal;
   ObserverOptions observer;
   double initial_yaw = 0.0;    // initial gimbal command and state [rad]
-  double initial_pitch = 0.2;  // ~11° down: ground from ~2 m to the horizon in view
+  double initial_pitch = 0.2;  // ~11° down: ground from ~1.1 m to the horizon in view
   bool IsValid(std::string* error) const;
 };
 

@@ -47,7 +47,7 @@ struct SurfaceModel {
 };
 
 // Defaults. Grass: 20 points/m^2 puts ~1400 landmarks into the ground footprint (~70 m^2
-// within 10 m depth) of a camera 0.7 m high pitched 0.3 rad down, of which ~500 are detected
+// within 10 m depth) of a camera 0.7 m high looking ~0.2 rad down, of which ~300 are detected
 // (ORB-SLAM2 typically tracks a few hundred map points of its 1000 features); strong
 // texture. Textureless ground: 0.3 points/m^2 (cracks, stains) with weak texture: ~20 in view,
 // ~2 detected, far below a 30-inlier tracking threshold.
