@@ -1,14 +1,18 @@
 #pragma once
-// Internal: the whitened RGB-D observation residual of rgbd_slam.h, as Ceres autodiff
-// functors for pose-only tracking (point constant) and for bundle adjustment (point free).
+// Internal: the whitened RGB-D observation residual of rgbd_slam.h,
 //
-//   p^c = q_cw ⊗ p^w + t_cw,   r = [(π(p^c) - u)/σ_p, (p^c_z - d)/σ_z(d)]
+//   p^c = q_cw ⊗ p^w + t_cw,   r = [(π(p^c) - u)/σ_p, (p^c_z - d)/σ_z(d)] · weight,
 //
-// q_cw is stored in Eigen's coefficient order (x, y, z, w), matching
-// ceres::EigenQuaternionManifold.
+// as analytic Ceres cost functions (TrackingCost: pose only, point constant; BundleCost:
+// pose and point) used by the estimator, and as templated autodiff functors
+// (TrackingResidual, BundleResidual) that the tests use as an independent reference for
+// the analytic Jacobians. q_cw is stored in Eigen's coefficient order (x, y, z, w), matching
+// ceres::EigenQuaternionManifold; the rotation is evaluated with Eigen's formula
+// p + 2w (v×p) + 2 v×(v×p), v = (x, y, z), and differentiated in all four coefficients.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <ceres/sized_cost_function.h>
 
 namespace vantage::slam_internal {
 
@@ -102,5 +106,97 @@ inline double SquaredWhitenedError(const PinholeModel& model, const Measurement&
   }
   return r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
 }
+
+// Analytic residual and Jacobians (row-major, Ceres layout); null Jacobians are skipped.
+template <int kRows>
+void EvaluateRgbd(const PinholeModel& model, const Measurement& z, const double* q_cw,
+                  const double* t_cw, const Eigen::Vector3d& p_w, double* residual,
+                  double* jacobian_q, double* jacobian_t, double* jacobian_p) {
+  const Eigen::Vector3d v(q_cw[0], q_cw[1], q_cw[2]);
+  const double w = q_cw[3];
+  const Eigen::Vector3d v_cross_p = v.cross(p_w);
+  const Eigen::Vector3d p_c = p_w + 2.0 * w * v_cross_p + 2.0 * v.cross(v_cross_p) +
+                              Eigen::Map<const Eigen::Vector3d>(t_cw);
+  const bool clamped = p_c.z() < kMinPredictedDepth;
+  const double depth = clamped ? kMinPredictedDepth : p_c.z();
+  const double inv_depth = 1.0 / depth;
+  const double pixel_scale = model.inv_pixel_sigma * z.weight;
+  const double depth_scale = z.inv_depth_sigma * z.weight;
+  residual[0] = (model.fx * p_c.x() * inv_depth + model.cx - z.pixel.x()) * pixel_scale;
+  residual[1] = (model.fy * p_c.y() * inv_depth + model.cy - z.pixel.y()) * pixel_scale;
+  if constexpr (kRows == 3) residual[2] = (p_c.z() - z.depth) * depth_scale;
+  if (jacobian_q == nullptr && jacobian_t == nullptr && jacobian_p == nullptr) return;
+
+  // ∂r/∂p^c.
+  Eigen::Matrix<double, kRows, 3> d_residual;
+  d_residual.setZero();
+  d_residual(0, 0) = model.fx * inv_depth * pixel_scale;
+  d_residual(1, 1) = model.fy * inv_depth * pixel_scale;
+  if (!clamped) {
+    d_residual(0, 2) = -model.fx * p_c.x() * inv_depth * inv_depth * pixel_scale;
+    d_residual(1, 2) = -model.fy * p_c.y() * inv_depth * inv_depth * pixel_scale;
+  }
+  if constexpr (kRows == 3) d_residual(2, 2) = depth_scale;
+
+  using RowMajor3 = Eigen::Matrix<double, kRows, 3, Eigen::RowMajor>;
+  using RowMajor4 = Eigen::Matrix<double, kRows, 4, Eigen::RowMajor>;
+  if (jacobian_t != nullptr) Eigen::Map<RowMajor3>{jacobian_t} = d_residual;
+  if (jacobian_q != nullptr) {
+    // ∂p^c/∂v = 2(−w[p]× + (v·p)I + v pᵀ − 2 p vᵀ),  ∂p^c/∂w = 2 v×p.
+    Eigen::Matrix3d p_hat;
+    p_hat << 0.0, -p_w.z(), p_w.y(), p_w.z(), 0.0, -p_w.x(), -p_w.y(), p_w.x(), 0.0;
+    Eigen::Matrix<double, 3, 4> d_point;
+    d_point.leftCols<3>() = 2.0 * (-w * p_hat + v.dot(p_w) * Eigen::Matrix3d::Identity() +
+                                   v * p_w.transpose() - 2.0 * p_w * v.transpose());
+    d_point.col(3) = 2.0 * v_cross_p;
+    Eigen::Map<RowMajor4>{jacobian_q} = d_residual * d_point;
+  }
+  if (jacobian_p != nullptr) {
+    // ∂p^c/∂p^w = I + 2w[v]× + 2[v]×[v]× (the rotation matrix for a unit quaternion).
+    Eigen::Matrix3d v_hat;
+    v_hat << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+    const Eigen::Matrix3d rotation =
+        Eigen::Matrix3d::Identity() + 2.0 * w * v_hat + 2.0 * v_hat * v_hat;
+    Eigen::Map<RowMajor3>{jacobian_p} = d_residual * rotation;
+  }
+}
+
+template <int kRows>
+class TrackingCost final : public ceres::SizedCostFunction<kRows, 4, 3> {
+ public:
+  TrackingCost(const PinholeModel& model, const Measurement& z, const Eigen::Vector3d& p_w)
+      : model_(model), measurement_(z), p_w_(p_w) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    EvaluateRgbd<kRows>(model_, measurement_, parameters[0], parameters[1], p_w_, residuals,
+                        jacobians != nullptr ? jacobians[0] : nullptr,
+                        jacobians != nullptr ? jacobians[1] : nullptr, nullptr);
+    return true;
+  }
+
+ private:
+  PinholeModel model_;
+  Measurement measurement_;
+  Eigen::Vector3d p_w_;
+};
+
+template <int kRows>
+class BundleCost final : public ceres::SizedCostFunction<kRows, 4, 3, 3> {
+ public:
+  BundleCost(const PinholeModel& model, const Measurement& z) : model_(model), measurement_(z) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    EvaluateRgbd<kRows>(model_, measurement_, parameters[0], parameters[1],
+                        Eigen::Map<const Eigen::Vector3d>(parameters[2]), residuals,
+                        jacobians != nullptr ? jacobians[0] : nullptr,
+                        jacobians != nullptr ? jacobians[1] : nullptr,
+                        jacobians != nullptr ? jacobians[2] : nullptr);
+    return true;
+  }
+
+ private:
+  PinholeModel model_;
+  Measurement measurement_;
+};
 
 }  // namespace vantage::slam_internal

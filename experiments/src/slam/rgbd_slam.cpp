@@ -18,11 +18,11 @@
 namespace vantage {
 namespace {
 
-using slam_internal::BundleResidual;
+using slam_internal::BundleCost;
 using slam_internal::Measurement;
 using slam_internal::PinholeModel;
 using slam_internal::SquaredWhitenedError;
-using slam_internal::TrackingResidual;
+using slam_internal::TrackingCost;
 
 // Camera←world pose as Ceres parameter blocks: q in Eigen order (x, y, z, w), t.
 struct PoseBlock {
@@ -286,49 +286,60 @@ struct RgbdSlam::Impl {
   }
 
   // ORB-SLAM2-style pose optimisation: rounds of robust LM over the current inliers, each
-  // followed by a χ² test of every match at the new pose.
-  TrackingOutcome TrackPose(const std::vector<Candidate>& candidates,
-                            const PoseBlock& start) {
+  // followed by a χ² test of every match at the new pose. One Problem serves all rounds:
+  // residual blocks are removed / re-added as matches leave / re-enter the inlier set.
+  TrackingOutcome TrackPose(const std::vector<Candidate>& candidates, const PoseBlock& start) {
     TrackingOutcome out;
     out.pose = start;
     out.inlier.assign(candidates.size(), 1);
+    std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+    costs.reserve(candidates.size());
+    for (const Candidate& c : candidates) {
+      if (c.measurement.has_depth()) {
+        costs.push_back(std::make_unique<TrackingCost<3>>(model, c.measurement, c.p_w));
+      } else {
+        costs.push_back(std::make_unique<TrackingCost<2>>(model, c.measurement, c.p_w));
+      }
+    }
     ceres::Problem::Options problem_options;
+    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.enable_fast_removal = true;
+    ceres::Problem problem(problem_options);
+    PoseBlock trial = out.pose;
+    problem.AddParameterBlock(trial.q, 4, &quaternion_manifold);
+    problem.AddParameterBlock(trial.t, 3);
+    std::vector<ceres::ResidualBlockId> blocks(candidates.size(), nullptr);
     const ceres::Solver::Options solver_options =
         TrackingSolverOptions(options.tracking_iterations);
     for (int round = 0; round < options.tracking_rounds; ++round) {
-      PoseBlock trial = out.pose;
-      ceres::Problem problem(problem_options);
-      problem.AddParameterBlock(trial.q, 4, &quaternion_manifold);
-      problem.AddParameterBlock(trial.t, 3);
       int used = 0;
       for (std::size_t i = 0; i < candidates.size(); ++i) {
-        if (!out.inlier[i]) continue;
-        const Candidate& c = candidates[i];
-        if (c.measurement.has_depth()) {
-          problem.AddResidualBlock(
-              new ceres::AutoDiffCostFunction<TrackingResidual<3>, 3, 4, 3>(
-                  new TrackingResidual<3>(model, c.measurement, c.p_w)),
-              &huber_3dof, trial.q, trial.t);
-        } else {
-          problem.AddResidualBlock(
-              new ceres::AutoDiffCostFunction<TrackingResidual<2>, 2, 4, 3>(
-                  new TrackingResidual<2>(model, c.measurement, c.p_w)),
-              &huber_2dof, trial.q, trial.t);
+        if (out.inlier[i] && blocks[i] == nullptr) {
+          ceres::LossFunction* loss =
+              candidates[i].measurement.has_depth() ? &huber_3dof : &huber_2dof;
+          blocks[i] = problem.AddResidualBlock(costs[i].get(), loss, trial.q, trial.t);
+        } else if (!out.inlier[i] && blocks[i] != nullptr) {
+          problem.RemoveResidualBlock(blocks[i]);
+          blocks[i] = nullptr;
         }
-        ++used;
+        used += blocks[i] != nullptr;
       }
       if (used < options.min_inliers) break;  // too few to be trusted; counted below
       ceres::Solver::Summary summary;
       ceres::Solve(solver_options, &problem, &summary);
       if (!summary.IsSolutionUsable() || !trial.AllFinite()) break;
       out.pose = trial;
+      bool changed = false;
       for (std::size_t i = 0; i < candidates.size(); ++i) {
         const Candidate& c = candidates[i];
-        out.inlier[i] = SquaredWhitenedError(model, c.measurement, out.pose.q, out.pose.t,
-                                             c.p_w) < Gate(c.measurement);
+        const char inlier = SquaredWhitenedError(model, c.measurement, out.pose.q, out.pose.t,
+                                                 c.p_w) < Gate(c.measurement);
+        changed = changed || inlier != out.inlier[i];
+        out.inlier[i] = inlier;
       }
+      if (!changed) break;  // the next round would solve the same problem again
     }
     out.num_inliers = static_cast<int>(std::count(out.inlier.begin(), out.inlier.end(), 1));
     return out;
@@ -457,13 +468,11 @@ struct RgbdSlam::Impl {
         const Measurement& z = observations[o].measurement;
         double* point = positions[it->second].data();
         if (z.has_depth()) {
-          problem.AddResidualBlock(new ceres::AutoDiffCostFunction<BundleResidual<3>, 3, 4, 3, 3>(
-                                       new BundleResidual<3>(model, z)),
-                                   &huber_3dof, poses[j].q, poses[j].t, point);
+          problem.AddResidualBlock(new BundleCost<3>(model, z), &huber_3dof, poses[j].q,
+                                   poses[j].t, point);
         } else {
-          problem.AddResidualBlock(new ceres::AutoDiffCostFunction<BundleResidual<2>, 2, 4, 3, 3>(
-                                       new BundleResidual<2>(model, z)),
-                                   &huber_2dof, poses[j].q, poses[j].t, point);
+          problem.AddResidualBlock(new BundleCost<2>(model, z), &huber_2dof, poses[j].q,
+                                   poses[j].t, point);
         }
         residuals.push_back({k, static_cast<int>(o), it->second});
       }
