@@ -27,8 +27,8 @@ const slam_test::SyntheticRun& Sequence(double density) {
   for (const auto& [d, run] : cache) {
     if (d == density) return *run;
   }
-  const auto landmarks = slam_test::MakeGroundLandmarks(
-      {{-2.0, 16.0, -9.0, 9.0, density}}, /*height_jitter=*/0.15, /*seed=*/1);
+  const auto landmarks = slam_test::MakeGroundLandmarks({{-2.0, 16.0, -9.0, 9.0, density}},
+                                                        /*height_jitter=*/0.15, /*seed=*/1);
   slam_test::RenderNoise noise;
   noise.pixel_sigma = 0.5;
   noise.depth_sigma_coefficient = 1.425e-3;
@@ -43,9 +43,11 @@ const slam_test::SyntheticRun& Sequence(double density) {
 
 // range(0): landmark density [1/m²]; range(1): 1 = keyframe + BA on every frame, 0 = never
 // (after the first), 2 = the default keyframe policy.
+// range(2): local BA window size (keyframes).
 void BM_ProcessFrame(benchmark::State& state) {
   const slam_test::SyntheticRun& run = Sequence(static_cast<double>(state.range(0)));
   SlamOptions options;
+  options.ba_window_size = static_cast<int>(state.range(2));
   options.initial_pose = run.true_poses.front();
   if (state.range(1) == 0) {
     options.keyframe_min_inliers = 0;
@@ -87,8 +89,13 @@ void BM_ProcessFrame(benchmark::State& state) {
   state.counters["keyframe_share"] = benchmark::Counter(keyframes / std::max(frames, 1.0));
 }
 BENCHMARK(BM_ProcessFrame)
-    ->ArgsProduct({{10, 20, 40}, {0, 1, 2}})
-    ->ArgNames({"density", "keyframes"})
+    ->ArgsProduct({{10, 20, 40}, {0, 1, 2}, {SlamOptions{}.ba_window_size}})
+    ->ArgNames({"density", "keyframes", "window"})
+    ->Unit(benchmark::kMillisecond);
+// The window-size trade-off on the typical (~800 features) frame.
+BENCHMARK(BM_ProcessFrame)
+    ->ArgsProduct({{20}, {1, 2}, {3, 7}})
+    ->ArgNames({"density", "keyframes", "window"})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

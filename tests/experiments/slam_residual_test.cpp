@@ -2,9 +2,8 @@
 // implementation of the same residual (rgbd_residual.h), and the residual against a
 // hand-computed projection.
 
-#include <gtest/gtest.h>
-
 #include <ceres/autodiff_cost_function.h>
+#include <gtest/gtest.h>
 
 #include <random>
 

@@ -23,17 +23,17 @@ using slam_test::RenderNoise;
 using slam_test::RenderRun;
 using slam_test::SyntheticRun;
 
-constexpr double kFramePeriod = 1.0 / 15.0;  // [s], 15 Hz
+constexpr double kFramePeriod = 1.0 / 15.0;   // [s], 15 Hz
 constexpr double kStep = 1.0 * kFramePeriod;  // [m], 1 m/s
 constexpr double kHeight = 1.0;               // [m] camera above ground
 constexpr double kPitch = 0.5;                // [rad] looking down at the ground
 constexpr double kRichDensity = 20.0;         // [1/m²] → ~600 features per frame
-constexpr double kSparseDensity = 2.0;         // [1/m²] → ~80 features per frame
+constexpr double kSparseDensity = 2.0;        // [1/m²] → ~80 features per frame
 constexpr double kJitter = 0.15;              // [m] ground roughness
 
 RenderNoise PaperNoise() {
   RenderNoise n;
-  n.pixel_sigma = 0.5;                 // δp² = 0.25 px²
+  n.pixel_sigma = 0.5;                   // δp² = 0.25 px²
   n.depth_sigma_coefficient = 1.425e-3;  // 1.425e-6·z² [mm] → 1.425e-3·z² [m]
   return n;
 }
@@ -81,9 +81,9 @@ int CountOk(const RunOutput& out) {
 
 TEST(RgbdSlam, NoiseFreeFramesGiveNearZeroError) {
   const auto landmarks = UniformWorld(kRichDensity, 1);
-  const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
-                                     ForwardDrive(45, kStep, kHeight, kPitch), RenderNoise{},
-                                     kFramePeriod, 2);
+  const SyntheticRun run =
+      RenderRun(landmarks, CameraIntrinsics{}, ForwardDrive(45, kStep, kHeight, kPitch),
+                RenderNoise{}, kFramePeriod, 2);
   const RunOutput out = RunSlam(run, SlamOptions{});
   ASSERT_EQ(CountOk(out), 45);
   int keyframes = 0;
@@ -105,12 +105,10 @@ TEST(RgbdSlam, NoiseFreeFramesGiveNearZeroError) {
 
 TEST(RgbdSlam, ApeIsSmallOnRichWorldAndGrowsWhenDensityFalls) {
   const auto poses = ForwardDrive(90, kStep, kHeight, kPitch);
-  const SyntheticRun rich =
-      RenderRun(UniformWorld(kRichDensity, 3), CameraIntrinsics{}, poses, PaperNoise(),
-                kFramePeriod, 4);
-  const SyntheticRun sparse =
-      RenderRun(UniformWorld(kSparseDensity, 3), CameraIntrinsics{}, poses, PaperNoise(),
-                kFramePeriod, 4);
+  const SyntheticRun rich = RenderRun(UniformWorld(kRichDensity, 3), CameraIntrinsics{}, poses,
+                                      PaperNoise(), kFramePeriod, 4);
+  const SyntheticRun sparse = RenderRun(UniformWorld(kSparseDensity, 3), CameraIntrinsics{}, poses,
+                                        PaperNoise(), kFramePeriod, 4);
   const RunOutput rich_out = RunSlam(rich, SlamOptions{});
   const RunOutput sparse_out = RunSlam(sparse, SlamOptions{});
   ASSERT_EQ(CountOk(rich_out), 90);
@@ -128,9 +126,9 @@ TEST(RgbdSlam, CameraSeeingFewFeaturesGetsLost) {
   // Grass up to x = 3 m, then "water" with a handful of landmarks.
   const auto landmarks = MakeGroundLandmarks(
       {{-2.0, 3.0, -9.0, 9.0, kRichDensity}, {3.0, 30.0, -9.0, 9.0, 0.3}}, kJitter, 5);
-  const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
-                                     ForwardDrive(120, kStep, kHeight, kPitch), PaperNoise(),
-                                     kFramePeriod, 6);
+  const SyntheticRun run =
+      RenderRun(landmarks, CameraIntrinsics{}, ForwardDrive(120, kStep, kHeight, kPitch),
+                PaperNoise(), kFramePeriod, 6);
   SlamOptions options;
   options.initial_pose = run.true_poses.front();
   RgbdSlam slam(options, CameraIntrinsics{});
@@ -161,9 +159,9 @@ TEST(RgbdSlam, CameraSeeingFewFeaturesGetsLost) {
 
 TEST(RgbdSlam, FrameWithTooFewFeaturesDoesNotInitialise) {
   const auto landmarks = MakeGroundLandmarks({{-2.0, 16.0, -9.0, 9.0, 0.3}}, kJitter, 7);
-  const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
-                                     ForwardDrive(3, kStep, kHeight, kPitch), PaperNoise(),
-                                     kFramePeriod, 8);
+  const SyntheticRun run =
+      RenderRun(landmarks, CameraIntrinsics{}, ForwardDrive(3, kStep, kHeight, kPitch),
+                PaperNoise(), kFramePeriod, 8);
   RgbdSlam slam(SlamOptions{}, CameraIntrinsics{});
   for (const Frame& frame : run.frames) {
     ASSERT_LT(frame.features.size(), 30u);
@@ -197,7 +195,8 @@ TEST(RgbdSlam, FivePercentWrongAssociationsStillTrack) {
   EXPECT_LT(inliers, 0.98 * matches);
   EXPECT_GT(inliers, 0.85 * matches);
   int removed = 0;
-  for (const MapPointUpdate& u : wrong_out.updates) removed += u.kind == MapPointUpdate::Kind::kRemoved;
+  for (const MapPointUpdate& u : wrong_out.updates)
+    removed += u.kind == MapPointUpdate::Kind::kRemoved;
   EXPECT_GT(removed, 0);  // points created from wrong associations are culled
   const double clean_rmse = PositionRmse(clean_out.trajectory, clean);
   const double wrong_rmse = PositionRmse(wrong_out.trajectory, wrong);
@@ -208,9 +207,9 @@ TEST(RgbdSlam, MapUpdateStreamReplaysToTheMap) {
   const auto landmarks = UniformWorld(kRichDensity, 11);
   RenderNoise noise = PaperNoise();
   noise.wrong_association_fraction = 0.05;
-  const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
-                                     ForwardDrive(60, kStep, kHeight, kPitch), noise,
-                                     kFramePeriod, 12);
+  const SyntheticRun run =
+      RenderRun(landmarks, CameraIntrinsics{}, ForwardDrive(60, kStep, kHeight, kPitch), noise,
+                kFramePeriod, 12);
   SlamOptions options;
   options.initial_pose = run.true_poses.front();
   RgbdSlam slam(options, CameraIntrinsics{});
@@ -263,9 +262,9 @@ TEST(RgbdSlam, BundleAdjustmentImprovesTheMap) {
   // Map points are born from noisy depth at the estimated pose; local BA fuses later
   // observations, so the surviving points end closer to their landmarks than at birth.
   const auto landmarks = UniformWorld(kRichDensity, 13);
-  const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
-                                     ForwardDrive(60, kStep, kHeight, kPitch), PaperNoise(),
-                                     kFramePeriod, 14);
+  const SyntheticRun run =
+      RenderRun(landmarks, CameraIntrinsics{}, ForwardDrive(60, kStep, kHeight, kPitch),
+                PaperNoise(), kFramePeriod, 14);
   const RunOutput out = RunSlam(run, SlamOptions{});
   std::map<MapPointId, Eigen::Vector3d> born;
   for (const MapPointUpdate& u : out.updates) {
@@ -286,13 +285,45 @@ TEST(RgbdSlam, BundleAdjustmentImprovesTheMap) {
                                            << " final " << std::sqrt(final_error / counted);
 }
 
+TEST(RgbdSlam, KeyframesFollowTheTranslationAndIntervalCriteria) {
+  const SyntheticRun run =
+      RenderRun(UniformWorld(kRichDensity, 21), CameraIntrinsics{},
+                ForwardDrive(60, kStep, kHeight, kPitch), RenderNoise{}, kFramePeriod, 22);
+  SlamOptions options;
+  options.keyframe_min_inliers = 0;  // only translation and interval can trigger
+  options.keyframe_tracked_ratio = 0.0;
+  options.keyframe_max_rotation = 1e9;
+  options.keyframe_max_translation = 0.2;
+  options.keyframe_max_interval = 4;
+  for (const double speed_scale : {1.0, 0.1}) {  // 0.1: the interval decides
+    SyntheticRun scaled = run;
+    SlamOptions o = options;
+    if (speed_scale != 1.0) {
+      scaled = RenderRun(UniformWorld(kRichDensity, 21), CameraIntrinsics{},
+                         ForwardDrive(60, kStep * speed_scale, kHeight, kPitch), RenderNoise{},
+                         kFramePeriod, 22);
+    }
+    const RunOutput out = RunSlam(scaled, o);
+    ASSERT_EQ(CountOk(out), 60);
+    int last_kf = 0;
+    for (std::size_t i = 1; i < out.results.size(); ++i) {
+      const double moved =
+          (out.results[i].pose.translation() - out.results[last_kf].pose.translation()).norm();
+      const int since = static_cast<int>(i) - last_kf;
+      const bool expected = moved > o.keyframe_max_translation || since >= o.keyframe_max_interval;
+      EXPECT_EQ(out.results[i].is_keyframe, expected) << "frame " << i << " moved " << moved;
+      if (out.results[i].is_keyframe) last_kf = static_cast<int>(i);
+    }
+  }
+}
+
 TEST(RgbdSlam, SameInputGivesBitIdenticalTrajectory) {
   const auto landmarks = UniformWorld(kRichDensity, 15);
   RenderNoise noise = PaperNoise();
   noise.wrong_association_fraction = 0.05;
-  const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
-                                     ForwardDrive(40, kStep, kHeight, kPitch), noise,
-                                     kFramePeriod, 16);
+  const SyntheticRun run =
+      RenderRun(landmarks, CameraIntrinsics{}, ForwardDrive(40, kStep, kHeight, kPitch), noise,
+                kFramePeriod, 16);
   const RunOutput a = RunSlam(run, SlamOptions{});
   const RunOutput b = RunSlam(run, SlamOptions{});
   ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
@@ -306,9 +337,9 @@ TEST(RgbdSlam, SameInputGivesBitIdenticalTrajectory) {
   for (std::size_t i = 0; i < a.updates.size(); ++i) {
     EXPECT_EQ(a.updates[i].id, b.updates[i].id);
     EXPECT_EQ(a.updates[i].kind, b.updates[i].kind);
-    EXPECT_EQ(std::memcmp(a.updates[i].position.data(), b.updates[i].position.data(),
-                          3 * sizeof(double)),
-              0);
+    EXPECT_EQ(
+        std::memcmp(a.updates[i].position.data(), b.updates[i].position.data(), 3 * sizeof(double)),
+        0);
   }
 }
 
@@ -408,9 +439,9 @@ TEST(RgbdSlam, InvalidOptionsNameTheField) {
 }
 
 TEST(RgbdSlam, MalformedFramesAreRejectedWithoutChangingState) {
-  const SyntheticRun run = RenderRun(UniformWorld(kRichDensity, 19), CameraIntrinsics{},
-                                     ForwardDrive(3, kStep, kHeight, kPitch), PaperNoise(),
-                                     kFramePeriod, 20);
+  const SyntheticRun run =
+      RenderRun(UniformWorld(kRichDensity, 19), CameraIntrinsics{},
+                ForwardDrive(3, kStep, kHeight, kPitch), PaperNoise(), kFramePeriod, 20);
   SlamOptions options;
   options.initial_pose = run.true_poses.front();
   RgbdSlam slam(options, CameraIntrinsics{});

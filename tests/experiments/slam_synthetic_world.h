@@ -24,13 +24,12 @@ struct GroundPatch {
 
 // Landmarks on z ≈ 0 with ±height_jitter (rough grass); landmark i has match id i.
 inline std::vector<Eigen::Vector3d> MakeGroundLandmarks(const std::vector<GroundPatch>& patches,
-                                                        double height_jitter,
-                                                        std::uint64_t seed) {
+                                                        double height_jitter, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::vector<Eigen::Vector3d> landmarks;
   for (const GroundPatch& p : patches) {
-    const int n = static_cast<int>(std::lround((p.x_max - p.x_min) * (p.y_max - p.y_min) *
-                                               p.density));
+    const int n =
+        static_cast<int>(std::lround((p.x_max - p.x_min) * (p.y_max - p.y_min) * p.density));
     std::uniform_real_distribution<double> ux(p.x_min, p.x_max), uy(p.y_min, p.y_max),
         uz(-height_jitter, height_jitter);
     for (int i = 0; i < n; ++i) {
@@ -68,10 +67,9 @@ struct RenderNoise {
   int max_features = 1000;
 };
 
-inline Frame RenderFrame(const std::vector<Eigen::Vector3d>& landmarks,
-                         const CameraIntrinsics& k, const Eigen::Isometry3d& world_from_camera,
-                         int index, double time, const RenderNoise& noise,
-                         std::mt19937_64& rng) {
+inline Frame RenderFrame(const std::vector<Eigen::Vector3d>& landmarks, const CameraIntrinsics& k,
+                         const Eigen::Isometry3d& world_from_camera, int index, double time,
+                         const RenderNoise& noise, std::mt19937_64& rng) {
   Frame frame;
   frame.index = index;
   frame.time = time;
@@ -110,9 +108,8 @@ struct SyntheticRun {
 
 inline SyntheticRun RenderRun(const std::vector<Eigen::Vector3d>& landmarks,
                               const CameraIntrinsics& k,
-                              const std::vector<Eigen::Isometry3d>& poses,
-                              const RenderNoise& noise, double frame_period,
-                              std::uint64_t seed) {
+                              const std::vector<Eigen::Isometry3d>& poses, const RenderNoise& noise,
+                              double frame_period, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   SyntheticRun run;
   run.true_poses = poses;
@@ -133,9 +130,9 @@ inline std::vector<Eigen::Isometry3d> ForwardDrive(int num_frames, double step, 
   std::vector<Eigen::Isometry3d> poses;
   for (int i = 0; i < num_frames; ++i) {
     const double phase = 2.0 * M_PI * i / kYawPeriod;
-    poses.push_back(CameraPose({step * i, 0.3 * std::sin(0.5 * phase),
-                                height + kBobAmplitude * std::sin(phase)},
-                               kYawAmplitude * std::sin(phase), pitch));
+    poses.push_back(CameraPose(
+        {step * i, 0.3 * std::sin(0.5 * phase), height + kBobAmplitude * std::sin(phase)},
+        kYawAmplitude * std::sin(phase), pitch));
   }
   return poses;
 }

@@ -10,9 +10,10 @@
 // ceres::EigenQuaternionManifold; the rotation is evaluated with Eigen's formula
 // p + 2w (v×p) + 2 v×(v×p), v = (x, y, z), and differentiated in all four coefficients.
 
+#include <ceres/sized_cost_function.h>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <ceres/sized_cost_function.h>
 
 namespace vantage::slam_internal {
 

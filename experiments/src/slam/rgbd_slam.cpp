@@ -73,8 +73,8 @@ struct PointData {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d reported_position = Eigen::Vector3d::Zero();  // last sent to the consumer
   std::vector<std::pair<int, int>> observers;  // (keyframe, observation index), kf ascending
-  int times_matched = 0;  // frames in which a feature was associated with it
-  int times_inlier = 0;   // ... and passed the χ² gate
+  int times_matched = 0;                       // frames in which a feature was associated with it
+  int times_inlier = 0;                        // ... and passed the χ² gate
 };
 
 struct FrameRecord {
@@ -113,14 +113,16 @@ ceres::Solver::Options TrackingSolverOptions(int iterations) {
 
 struct RgbdSlam::Impl {
   Impl(const SlamOptions& o, const CameraIntrinsics& k)
-      : options(o), intrinsics(k), huber_2dof(std::sqrt(o.chi2_threshold_2dof)),
+      : options(o),
+        intrinsics(k),
+        huber_2dof(std::sqrt(o.chi2_threshold_2dof)),
         huber_3dof(std::sqrt(o.chi2_threshold_3dof)) {
     std::string error;
     if (!options.IsValid(&error)) {
       options_status = Status::InvalidArgument(error);
     } else if (!(k.fx > 0.0 && k.fy > 0.0 && std::isfinite(k.cx) && std::isfinite(k.cy) &&
-                 k.width > 0 && k.height > 0 && k.min_range > 0.0 &&
-                 k.max_range > k.min_range && std::isfinite(k.max_range))) {
+                 k.width > 0 && k.height > 0 && k.min_range > 0.0 && k.max_range > k.min_range &&
+                 std::isfinite(k.max_range))) {
       options_status = Status::InvalidArgument(
           "CameraIntrinsics: need fx, fy > 0, finite cx, cy, width, height > 0 and "
           "0 < min_range < max_range < inf");
@@ -326,7 +328,11 @@ struct RgbdSlam::Impl {
         }
         used += blocks[i] != nullptr;
       }
-      if (used < options.min_inliers) break;  // too few to be trusted; counted below
+      if (used < options.min_inliers) {
+        // Too few matches to trust a pose: in round 0 nothing was verified.
+        if (round == 0) std::fill(out.inlier.begin(), out.inlier.end(), 0);
+        break;
+      }
       ceres::Solver::Summary summary;
       ceres::Solve(solver_options, &problem, &summary);
       if (!summary.IsSolutionUsable() || !trial.AllFinite()) break;
@@ -356,8 +362,7 @@ struct RgbdSlam::Impl {
     const Eigen::Isometry3d base_last =
         last.online_pose * options.base_from_camera(last_gimbal[0], last_gimbal[1]).inverse();
     const Eigen::Isometry3d base_before =
-        before.online_pose *
-        options.base_from_camera(before_gimbal[0], before_gimbal[1]).inverse();
+        before.online_pose * options.base_from_camera(before_gimbal[0], before_gimbal[1]).inverse();
     const Eigen::Isometry3d base_velocity = base_before.inverse() * base_last;
     return base_last * base_velocity *
            options.base_from_camera(frame.gimbal_yaw, frame.gimbal_pitch);
@@ -365,8 +370,7 @@ struct RgbdSlam::Impl {
 
   // --- Keyframe selection ------------------------------------------------------------------
 
-  bool NeedKeyframe(const Eigen::Isometry3d& pose,
-                    const std::vector<Candidate>& candidates,
+  bool NeedKeyframe(const Eigen::Isometry3d& pose, const std::vector<Candidate>& candidates,
                     const std::vector<char>& inlier, int num_inliers) const {
     const int last_kf = static_cast<int>(keyframes.size()) - 1;
     const Keyframe& kf = keyframes[last_kf];
@@ -408,8 +412,7 @@ struct RgbdSlam::Impl {
       }
     }
     std::sort(local_points.begin(), local_points.end());
-    local_points.erase(std::unique(local_points.begin(), local_points.end()),
-                       local_points.end());
+    local_points.erase(std::unique(local_points.begin(), local_points.end()), local_points.end());
     std::unordered_map<MapPointId, int> slot_of;  // lookup only
     std::vector<Eigen::Vector3d> positions(local_points.size());
     std::vector<int> fixed_candidates;
@@ -468,11 +471,11 @@ struct RgbdSlam::Impl {
         const Measurement& z = observations[o].measurement;
         double* point = positions[it->second].data();
         if (z.has_depth()) {
-          problem.AddResidualBlock(new BundleCost<3>(model, z), &huber_3dof, poses[j].q,
-                                   poses[j].t, point);
+          problem.AddResidualBlock(new BundleCost<3>(model, z), &huber_3dof, poses[j].q, poses[j].t,
+                                   point);
         } else {
-          problem.AddResidualBlock(new BundleCost<2>(model, z), &huber_2dof, poses[j].q,
-                                   poses[j].t, point);
+          problem.AddResidualBlock(new BundleCost<2>(model, z), &huber_2dof, poses[j].q, poses[j].t,
+                                   point);
         }
         residuals.push_back({k, static_cast<int>(o), it->second});
       }
@@ -513,8 +516,7 @@ struct RgbdSlam::Impl {
         RejectObservation(r.keyframe, r.observation);
       }
     }
-    culling_candidates.insert(culling_candidates.end(), local_points.begin(),
-                              local_points.end());
+    culling_candidates.insert(culling_candidates.end(), local_points.begin(), local_points.end());
     return moved;
   }
 
@@ -528,9 +530,8 @@ struct RgbdSlam::Impl {
       if (it == points.end()) continue;
       const PointData& p = it->second;
       const bool unobserved = p.observers.empty();
-      const bool unreliable =
-          p.times_matched >= options.cull_min_matches &&
-          p.times_inlier < options.cull_min_inlier_ratio * p.times_matched;
+      const bool unreliable = p.times_matched >= options.cull_min_matches &&
+                              p.times_inlier < options.cull_min_inlier_ratio * p.times_matched;
       if (unobserved || unreliable) {
         RemovePoint(id);
         ++removed;
@@ -633,7 +634,7 @@ struct RgbdSlam::Impl {
   ceres::HuberLoss huber_3dof;
   ceres::EigenQuaternionManifold quaternion_manifold;
 
-  std::map<MapPointId, PointData> points;  // ordered: deterministic iteration
+  std::map<MapPointId, PointData> points;                     // ordered: deterministic iteration
   std::unordered_map<std::uint64_t, MapPointId> match_index;  // lookup only
   MapPointId next_point_id = 0;
   std::vector<Keyframe> keyframes;
@@ -718,6 +719,8 @@ TrackStatus RgbdSlam::state() const {
   return impl_->keyframes.empty() ? TrackStatus::kInitialising : TrackStatus::kOk;
 }
 
-const std::optional<LostEvent>& RgbdSlam::lost_event() const { return impl_->lost_event; }
+const std::optional<LostEvent>& RgbdSlam::lost_event() const {
+  return impl_->lost_event;
+}
 
 }  // namespace vantage

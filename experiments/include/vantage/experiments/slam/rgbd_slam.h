@@ -101,8 +101,8 @@ struct SlamOptions {
   std::function<Eigen::Isometry3d(double yaw, double pitch)> base_from_camera;
 
   // --- Keyframe selection (ORB-SLAM2-like; see the header comment, step 3) ---
-  int keyframe_min_inliers = 100;        // fewer tracked points → keyframe (new points needed)
-  double keyframe_tracked_ratio = 0.75;  // ORB-SLAM2 thRefRatio for RGB-D
+  int keyframe_min_inliers = 100;          // fewer tracked points → keyframe (new points needed)
+  double keyframe_tracked_ratio = 0.75;    // ORB-SLAM2 thRefRatio for RGB-D
   double keyframe_max_translation = 0.25;  // [m] since the last keyframe
   double keyframe_max_rotation = 0.26;     // [rad] (≈15°) since the last keyframe
   int keyframe_max_interval = 30;          // [frames] (ORB-SLAM2: fps)
@@ -113,9 +113,9 @@ struct SlamOptions {
   int ba_max_iterations = 5;       // LM iterations (ORB-SLAM2 local BA: 5 + 10)
 
   // --- Map maintenance ---
-  int cull_min_matches = 5;             // matches before the inlier-ratio test applies
-  double cull_min_inlier_ratio = 0.5;   // inliers / matches below this → point removed
-  double map_update_min_move = 1e-3;    // [m] moves smaller than this are not reported
+  int cull_min_matches = 5;            // matches before the inlier-ratio test applies
+  double cull_min_inlier_ratio = 0.5;  // inliers / matches below this → point removed
+  double map_update_min_move = 1e-3;   // [m] moves smaller than this are not reported
 
   // True iff every field is in range; otherwise *error (if non-null) names the field.
   bool IsValid(std::string* error) const;
@@ -134,9 +134,9 @@ struct TrackResult {
   double time = 0.0;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // world←camera estimate (kOk)
   Eigen::Isometry3d predicted_pose = Eigen::Isometry3d::Identity();  // motion prior used
-  int num_features = 0;  // features in the frame
-  int num_matches = 0;   // features associated with an existing map point
-  int num_inliers = 0;   // matches passing the χ² gate after tracking
+  int num_features = 0;                                              // features in the frame
+  int num_matches = 0;  // features associated with an existing map point
+  int num_inliers = 0;  // matches passing the χ² gate after tracking
   bool is_keyframe = false;
   int num_new_points = 0;      // map points created at this keyframe
   int num_moved_points = 0;    // map points whose move was reported after this frame's BA
@@ -155,7 +155,7 @@ struct MapPoint {
   MapPointId id = 0;
   std::uint64_t match_id = 0;  // descriptor (Feature::match_id) it was created from
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // world, current estimate
-  int num_observations = 0;    // keyframes observing it
+  int num_observations = 0;                            // keyframes observing it
 };
 
 struct StampedPose {
