@@ -10,3 +10,4 @@ target_sources(vantage_experiments PRIVATE
   src/sim/trajectory.cpp
   src/sim/world.cpp
   src/sim/world_config.cpp)
+target_sources(vantage_experiments PRIVATE src/slam/rgbd_slam.cpp src/slam/slam_options.cpp)
