@@ -10,10 +10,12 @@ function(vantage_embed_files target)
     file(RELATIVE_PATH rel ${ARG_BASE_DIR} ${f})
     list(APPEND relative ${rel})
   endforeach()
+  # A CMake list would be split into several shell words; pass it comma-separated.
+  string(REPLACE ";" "," relative_arg "${relative}")
   add_custom_command(OUTPUT ${out}
-    COMMAND ${CMAKE_COMMAND} -DBASE_DIR=${ARG_BASE_DIR} "-DFILES=${relative}" -DOUTPUT=${out}
+    COMMAND ${CMAKE_COMMAND} -DBASE_DIR=${ARG_BASE_DIR} -DFILES=${relative_arg} -DOUTPUT=${out}
             -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFilesScript.cmake
     DEPENDS ${ARG_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedFilesScript.cmake
-    COMMENT "Embedding configuration files")
+    COMMENT "Embedding configuration files" VERBATIM)
   target_sources(${target} PRIVATE ${out})
 endfunction()

@@ -1,5 +1,6 @@
 # cmake -P helper of vantage_embed_files(): writes OUTPUT with the text of FILES.
 set(body "")
+string(REPLACE "," ";" FILES "${FILES}")
 foreach(rel ${FILES})
   file(READ ${BASE_DIR}/${rel} text)
   string(FIND "${text}" ")vantage_embed\"" clash)

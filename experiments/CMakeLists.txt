@@ -10,7 +10,7 @@ target_include_directories(vantage_experiments PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(vantage_experiments PUBLIC vantage::core vantage::solvers
                       PRIVATE Ceres::ceres yaml-cpp)
-target_sources(vantage_experiments PRIVATE src/config.cpp src/provenance.cpp src/results.cpp
+target_sources(vantage_experiments PRIVATE src/config.cpp src/experiment.cpp src/provenance.cpp src/results.cpp
                                            src/sweep.cpp src/table.cpp)
 include(src/sources.cmake)
 

@@ -14,6 +14,8 @@ struct ExitCode {
 
 void RegisterVersionCommand(CLI::App& app, ExitCode& exit_code);
 void RegisterTableCommand(CLI::App& app, ExitCode& exit_code);
+void RegisterRunCommand(CLI::App& app, ExitCode& exit_code);
+void RegisterSweepCommand(CLI::App& app, ExitCode& exit_code);
 void RegisterMapStatsCommand(CLI::App& app, ExitCode& exit_code);
 void RegisterApeCommand(CLI::App& app, ExitCode& exit_code);  // metrics_command.cpp
 void RegisterRpeCommand(CLI::App& app, ExitCode& exit_code);

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   vantage::cli::ExitCode exit_code;
   vantage::cli::RegisterVersionCommand(app, exit_code);
+  vantage::cli::RegisterRunCommand(app, exit_code);
+  vantage::cli::RegisterSweepCommand(app, exit_code);
   vantage::cli::RegisterTableCommand(app, exit_code);
   vantage::cli::RegisterMapStatsCommand(app, exit_code);
   vantage::cli::RegisterApeCommand(app, exit_code);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "vantage/experiments/sim/gimbal.h"
 #include "vantage/experiments/sim/observer.h"
@@ -256,6 +257,48 @@ TEST(SimObserver, FrameDependsOnlyOnSeedAndIndex) {
   for (std::size_t i = 0; !differs && i < x.frame.features.size(); ++i)
     differs = x.frame.features[i].pixel != z.frame.features[i].pixel;
   EXPECT_TRUE(differs);
+}
+
+}  // namespace
+}  // namespace vantage::sim
+
+namespace vantage::sim {
+namespace {
+
+// Fraction of frame k's detected landmarks that frame k+1 detects again, static camera.
+double ReobservedFraction(double repeatability, double* detection_rate) {
+  StatusOr<World> w = GrassPlane();
+  EXPECT_TRUE(w.ok());
+  ObserverOptions o;
+  o.max_features = 100000;  // count detections, not the budget
+  o.wrong_association_fraction = 0.0;
+  o.detection_repeatability = repeatability;
+  Observer cam(o, 5);
+  int again = 0, total = 0, in_view = 0;
+  for (int frame = 0; frame < 20; frame += 2) {
+    const Observation a = cam.Observe(*w, PitchedCamera(), {}, frame, 0.0);
+    const Observation b = cam.Observe(*w, PitchedCamera(), {}, frame + 1, 0.0);
+    std::set<std::uint64_t> seen(b.true_ids.begin(), b.true_ids.end());
+    for (std::uint64_t id : a.true_ids) again += seen.count(id) ? 1 : 0;
+    total += static_cast<int>(a.true_ids.size());
+    in_view += a.summary.in_frustum - a.summary.back_facing;
+  }
+  *detection_rate = static_cast<double>(total) / in_view;
+  return static_cast<double>(again) / total;
+}
+
+TEST(SimObserver, RepeatabilityCorrelatesDetectionsWithoutChangingTheirRate) {
+  double rate0 = 0.0, rate8 = 0.0, rate1 = 0.0;
+  const double independent = ReobservedFraction(0.0, &rate0);
+  const double coherent = ReobservedFraction(0.8, &rate8);
+  const double fixed = ReobservedFraction(1.0, &rate1);
+  // Independent draws: re-detection happens at about the detection rate itself.
+  EXPECT_LT(independent, rate0 + 0.1);
+  EXPECT_GT(coherent, independent + 0.2);
+  EXPECT_NEAR(fixed, 1.0, 1e-12);  // same conditions, same landmarks
+  // The marginal detection probability (hence the expected count) does not change.
+  EXPECT_NEAR(rate8, rate0, 0.03);
+  EXPECT_NEAR(rate1, rate0, 0.03);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <sstream>
 
@@ -51,6 +52,8 @@ bool ObserverOptions::IsValid(std::string* error) const {
     return Fail(error, "depth_noise_coefficient must be >= 0");
   if (!(wrong_association_fraction >= 0.0 && wrong_association_fraction <= 1.0))
     return Fail(error, "wrong_association_fraction must be in [0, 1]");
+  if (!(detection_repeatability >= 0.0 && detection_repeatability <= 1.0))
+    return Fail(error, "detection_repeatability must be in [0, 1]");
   if (!Positive(occlusion_min_step)) return Fail(error, "occlusion_min_step must be > 0");
   if (!(occlusion_end_margin >= 0.0) || !std::isfinite(occlusion_end_margin))
     return Fail(error, "occlusion_end_margin must be >= 0");
@@ -88,11 +91,24 @@ double Observer::BlurPixels(const Eigen::Vector3d& p_c, const CameraTwist& twist
   return options_.exposure_time * std::hypot(du, dv);
 }
 
+double Observer::LandmarkNormal(std::uint64_t landmark_id) const {
+  // Box–Muller from two hashed uniforms in (0, 1): fixed per landmark and seed, no state.
+  constexpr double kTwoPow53 = 9007199254740992.0;
+  const std::uint64_t a = internal::SplitMix64(seed_ ^ (landmark_id * 0x9E3779B97F4A7C15ULL));
+  const std::uint64_t b = internal::SplitMix64(a);
+  const double u1 = (static_cast<double>(a >> 11) + 0.5) / kTwoPow53;
+  const double u2 = (static_cast<double>(b >> 11) + 0.5) / kTwoPow53;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
 Observation Observer::Observe(const World& world, const Eigen::Isometry3d& T_world_camera,
                               const CameraTwist& twist, int frame_index, double time) const {
   const CameraIntrinsics& K = options_.intrinsics;
   std::mt19937_64 rng(internal::MixSeed(seed_, static_cast<std::uint64_t>(frame_index)));
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double rho = options_.detection_repeatability;
+  const double w_landmark = std::sqrt(rho), w_frame = std::sqrt(1.0 - rho);
   const Eigen::Isometry3d T_cw = T_world_camera.inverse();
   const Eigen::Vector3d c = T_world_camera.translation();
   const double cell_w = static_cast<double>(K.width) / options_.bucket_cols;
@@ -126,7 +142,8 @@ Observation Observer::Observe(const World& world, const Eigen::Isometry3d& T_wor
     const double blur = BlurPixels(p_c, twist);
     blur_total += blur;
     const double p = DetectionProbability(l.texture, distance, cos_view, blur);
-    if (unit(rng) >= p) return;
+    const double z = w_landmark * LandmarkNormal(l.id) + w_frame * normal(rng);
+    if (0.5 * std::erfc(-z / std::sqrt(2.0)) >= p) return;  // Φ(z) >= P: not detected
     if (world.RayOccluded(c, l.position, options_.occlusion_min_step,
                           options_.occlusion_end_margin)) {
       ++sum.occluded;

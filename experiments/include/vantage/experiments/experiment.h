@@ -26,6 +26,14 @@ StatusOr<Config> LoadExperimentConfig(const std::string& config_file,
 // and the name to report in messages.
 StatusOr<std::pair<std::string, std::string>> ResolveConfigText(const std::string& reference);
 
+// Checks a resolved config the way a run would read it (types, ranges, planner and solver
+// names and options, the world file) without running anything.
+Status ValidateExperimentConfig(const Config& config);
+
+// The RunSpec parameter `vantage run`/`sweep` add to every run: the hash of the base config,
+// so that records of different configurations never share an id. Not a config key.
+inline constexpr const char* kConfigHashParam = "config";
+
 // Runs one grid point: `base` with spec.params applied, seeded with spec.seed. If
 // `artifacts_dir` is non-empty, per-run artifacts (trajectories, gimbal log, resolved config)
 // are written to <artifacts_dir>/<run id>/.

@@ -62,6 +62,15 @@ struct ObserverOptions {
   double pixel_noise_variance = 0.25;         // [px^2], the paper's δp^2
   double depth_noise_coefficient = 1.425e-3;  // [1/m], sigma_z = c z^2
   double wrong_association_fraction = 0.01;
+  // Temporal coherence of detection. A detector fires on the same strong corners frame after
+  // frame; independent draws per frame would make a landmark seen now reappear only with
+  // probability P next frame (about 1 in 4 on grass), which no real front end shows. The
+  // detection draw is U = Φ(√ρ·z_landmark + √(1−ρ)·z_frame) with z_landmark fixed per
+  // landmark (from the seed) and z_frame fresh per frame: U stays uniform, so P is unchanged,
+  // while draws of one landmark correlate with ρ across frames. ρ = 0: independent frames;
+  // ρ = 1: a landmark's fate depends only on P (how conditions change). 0.8: an assumption,
+  // not measured; docs/simulation.md.
+  double detection_repeatability = 0.8;
   // Occlusion ray test (World::RayOccluded): minimum march step 2 cm; the last 0.15 m before
   // the landmark are skipped (a landmark on a surface does not occlude itself; grazing rays
   // over rough ground would otherwise hide their own endpoint).
@@ -109,6 +118,8 @@ class Observer {
                               double blur_px) const;
   double BlurPixels(const Eigen::Vector3d& p_c, const CameraTwist& twist) const;
   double DepthSigma(double z) const { return options_.depth_noise_coefficient * z * z; }
+  // The landmark's fixed standard-normal detection variate z_landmark (detection_repeatability).
+  double LandmarkNormal(std::uint64_t landmark_id) const;
   const ObserverOptions& options() const { return options_; }
 
  private:

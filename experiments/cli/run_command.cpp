@@ -1,0 +1,232 @@
+// vantage run / vantage sweep — closed-loop experiments over planners, seeds and grids.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "vantage/experiments/experiment.h"
+#include "vantage/experiments/planner_factory.h"
+#include "vantage/experiments/table.h"
+
+namespace vantage::cli {
+namespace {
+
+// Progress bar with ETA on a terminal; one line per run otherwise (logs stay readable).
+class Progress {
+ public:
+  explicit Progress(int total) : total_(total), tty_(isatty(STDERR_FILENO) != 0),
+                                 start_(std::chrono::steady_clock::now()) {}
+  void Update(const SweepProgress& p, const RunRecord& r) {
+    const int done = p.finished + p.skipped;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double eta = p.finished > 0 ? elapsed / p.finished * (total_ - done) : 0.0;
+    if (tty_) {
+      constexpr int kWidth = 30;
+      const int filled = total_ > 0 ? kWidth * done / total_ : kWidth;
+      std::fprintf(stderr, "\r[%s%s] %d/%d runs, %d failed, ETA %4.0f s ",
+                   std::string(static_cast<size_t>(filled), '#').c_str(),
+                   std::string(static_cast<size_t>(kWidth - filled), ' ').c_str(), done, total_,
+                   p.failed, eta);
+      if (done == total_) std::fprintf(stderr, "\n");
+    } else {
+      std::fprintf(stderr, "[%d/%d] %s: %s%s%s (%.1f s)\n", done, total_, r.run_id.c_str(),
+                   RunOutcomeName(r.outcome), r.message.empty() ? "" : " — ",
+                   r.message.c_str(), r.wall_time_seconds);
+    }
+  }
+
+ private:
+  int total_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+// Checks that the output folder can be written before any run starts.
+Status PrepareOutDir(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(dir) / "runs", ec);
+  if (ec) return Status::IoError(dir + ": cannot create output folder: " + ec.message());
+  return WriteFileAtomically((std::filesystem::path(dir) / ".write_test").string(), "ok\n");
+}
+
+int Execute(const Config& base, std::vector<RunSpec> runs, int jobs, const std::string& out,
+            bool print_table) {
+  // The base config's hash is part of every run id: changing the config never reuses
+  // records of another config from the same folder.
+  const std::string hash = base.Hash();
+  for (RunSpec& r : runs) {
+    r.params[kConfigHashParam] = hash;
+    r.id = MakeRunId(r.params, r.seed);
+  }
+  // Every run's configuration is checked before anything runs or is written.
+  for (const RunSpec& r : runs) {
+    Config c = base;
+    Status st;
+    for (const auto& [key, value] : r.params) {
+      if (key != kConfigHashParam && st.ok()) st = c.Set(key + "=" + value);
+    }
+    if (st.ok()) st = ValidateExperimentConfig(c);
+    if (!st.ok()) {
+      std::cerr << "vantage: run " << r.id << ": " << st.message() << "\n";
+      return 2;
+    }
+  }
+  if (Status st = PrepareOutDir(out); !st.ok()) {
+    std::cerr << "vantage: " << st.message() << "\n";
+    return 1;
+  }
+  if (Status st = WriteFileAtomically((std::filesystem::path(out) / ("config-" + hash + ".yaml")).string(),
+                                      base.ToYaml());
+      !st.ok()) {
+    std::cerr << "vantage: " << st.message() << "\n";
+    return 1;
+  }
+  Progress progress(static_cast<int>(runs.size()));
+  SweepOptions options;
+  options.jobs = jobs;
+  options.out_dir = out;
+  options.on_run_finished = [&](const SweepProgress& p, const RunRecord& r) { progress.Update(p, r); };
+  const std::string artifacts = (std::filesystem::path(out) / "artifacts").string();
+  StatusOr<SweepProgress> result = RunSweep(
+      runs, [&base, &artifacts](const RunSpec& s) { return RunExperiment(base, s, artifacts); }, options);
+  if (!result.ok()) {
+    std::cerr << "vantage: " << result.status().message() << "\n";
+    return 1;
+  }
+  std::cerr << result->finished << " runs finished (" << result->failed << " failed or lost), "
+            << result->skipped << " already done; results in " << out << "\n";
+  if (print_table) {
+    StatusOr<std::vector<RunRecord>> records = ReadRunRecords({out});
+    if (!records.ok()) {
+      std::cerr << "vantage: " << records.status().message() << "\n";
+      return 1;
+    }
+    std::vector<RunRecord> mine;
+    for (RunRecord& r : *records) {
+      if (r.params.count(kConfigHashParam) && r.params.at(kConfigHashParam) == hash) mine.push_back(std::move(r));
+    }
+    TableOptions t;
+    t.group_by = {"planner.name"};
+    t.metrics = {"ape_mean", "ape_rmse"};
+    t.metric_labels = {"APE mean (m)", "APE RMSE (m)"};
+    t.transpose = true;
+    std::cout << RenderTable(mine, t);
+    for (const RunRecord& r : mine) {
+      if (r.outcome == RunOutcome::kError) {
+        std::cerr << "error in " << r.run_id << ": " << r.message << "\n";
+      }
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+void RegisterRunCommand(CLI::App& app, ExitCode& exit_code) {
+  struct Args {
+    std::string config;
+    std::vector<std::string> planners;
+    int seeds = 0;
+    int jobs = 1;
+    std::string out = "results/run";
+    std::vector<std::string> overrides;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Closed-loop runs of one scenario x planners x seeds; prints the APE table. With no "
+             "CONFIG: the embedded default (Sim2, all five planners).");
+  cmd->add_option("config", args->config, "config file or embedded name (sim1, sim2, mapping_eval)");
+  cmd->add_option("--planners", args->planners, "planners (default: experiment.planners)")->delimiter(',');
+  cmd->add_option("--seeds", args->seeds, "seeds per planner (default: experiment.seeds)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--jobs", args->jobs, "parallel runs")->check(CLI::Range(1, 256));
+  cmd->add_option("--out", args->out, "output folder");
+  cmd->add_option("--set", args->overrides, "override a config key: key.path=value (repeatable)");
+  cmd->callback([args, &exit_code] {
+    StatusOr<Config> config = LoadExperimentConfig(args->config, args->overrides);
+    if (!config.ok()) {
+      std::cerr << "vantage run: " << config.status().message() << "\n";
+      exit_code.value = 2;
+      return;
+    }
+    std::vector<std::string> planners = args->planners;
+    if (planners.empty()) {
+      StatusOr<std::vector<std::string>> p = config->GetStringList("experiment.planners");
+      if (!p.ok()) {
+        std::cerr << "vantage run: " << p.status().message() << "\n";
+        exit_code.value = 2;
+        return;
+      }
+      planners = *p;
+    }
+    const std::vector<std::string> known = PlannerNames();
+    for (const std::string& p : planners) {
+      if (std::find(known.begin(), known.end(), p) == known.end()) {
+        std::string list;
+        for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+        std::cerr << "vantage run: unknown planner '" << p << "' (valid: " << list << ")\n";
+        exit_code.value = 2;
+        return;
+      }
+    }
+    int seeds = args->seeds;
+    if (seeds == 0) {
+      StatusOr<std::int64_t> s = config->GetInt("experiment.seeds", 1, 100000);
+      if (!s.ok()) {
+        std::cerr << "vantage run: " << s.status().message() << "\n";
+        exit_code.value = 2;
+        return;
+      }
+      seeds = static_cast<int>(*s);
+    }
+    SweepGrid grid;
+    grid.axes["planner.name"] = planners;
+    grid.seeds.clear();
+    for (int s = 0; s < seeds; ++s) grid.seeds.push_back(static_cast<std::uint64_t>(s));
+    exit_code.value = Execute(*config, ExpandGrid(grid), args->jobs, args->out, true);
+  });
+}
+
+void RegisterSweepCommand(CLI::App& app, ExitCode& exit_code) {
+  struct Args {
+    std::string sweep;
+    int jobs = 1;
+    std::string shard = "0/1";
+    std::string out = "results/sweep";
+    std::vector<std::string> overrides;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("sweep", "The cartesian grid of a sweep file (resumable, shardable)");
+  cmd->add_option("sweep", args->sweep, "sweep file (base, sweep, seeds)")->required();
+  cmd->add_option("--jobs", args->jobs, "parallel runs")->check(CLI::Range(1, 256));
+  cmd->add_option("--shard", args->shard, "run only shard I of N (I/N, 0-based)");
+  cmd->add_option("--out", args->out, "output folder (shared by all shards)");
+  cmd->add_option("--set", args->overrides, "override a config key: key.path=value (repeatable)");
+  cmd->callback([args, &exit_code] {
+    StatusOr<SweepGrid> grid = ReadSweepFile(args->sweep);
+    if (!grid.ok()) {
+      std::cerr << "vantage sweep: " << grid.status().message() << "\n";
+      exit_code.value = 2;
+      return;
+    }
+    int index = 0, count = 1;
+    if (Status st = ParseShard(args->shard, &index, &count); !st.ok()) {
+      std::cerr << "vantage sweep: " << st.message() << "\n";
+      exit_code.value = 2;
+      return;
+    }
+    StatusOr<Config> config = LoadExperimentConfig(grid->base, args->overrides);
+    if (!config.ok()) {
+      std::cerr << "vantage sweep: " << config.status().message() << "\n";
+      exit_code.value = 2;
+      return;
+    }
+    std::vector<RunSpec> runs = SelectShard(ExpandGrid(*grid), index, count);
+    exit_code.value = Execute(*config, runs, args->jobs, args->out, false);
+  });
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,525 @@
+#include "vantage/experiments/experiment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "vantage/experiments/embedded_files.h"
+#include "vantage/experiments/planner_factory.h"
+#include "vantage/experiments/provenance.h"
+#include "vantage/experiments/sim/simulator.h"
+#include "vantage/experiments/sim/world_config.h"
+#include "vantage/experiments/slam/rgbd_slam.h"
+#include "vantage/map/information_map.h"
+#include "vantage/metrics/evaluation.h"
+#include "vantage/metrics/trajectory_io.h"
+
+namespace vantage {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+StatusOr<std::string> ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::IoError(path + ": cannot open file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+StatusOr<std::pair<std::string, std::string>> ResolveConfigText(const std::string& reference) {
+  std::error_code ec;
+  if (fs::is_regular_file(reference, ec)) {
+    StatusOr<std::string> text = ReadText(reference);
+    if (!text.ok()) return text.status();
+    return std::make_pair(*text, reference);
+  }
+  // Embedded names: "sim2" -> configs/scenarios/sim2.yaml, "worlds/sim2" -> configs/worlds/...
+  for (const std::string& candidate :
+       {"configs/" + reference, "configs/" + reference + ".yaml",
+        "configs/scenarios/" + reference + ".yaml"}) {
+    if (std::optional<std::string_view> text = FindEmbeddedFile(candidate)) {
+      return std::make_pair(std::string(*text), "<embedded " + candidate + ">");
+    }
+  }
+  std::string known;
+  for (const EmbeddedFile& f : EmbeddedFiles()) known += std::string(known.empty() ? "" : ", ") + std::string(f.path);
+  return Status::NotFound("'" + reference + "' is neither a file nor an embedded config (" + known + ")");
+}
+
+StatusOr<Config> LoadExperimentConfig(const std::string& config_file,
+                                      const std::vector<std::string>& overrides) {
+  std::optional<std::string_view> defaults = FindEmbeddedFile("configs/defaults.yaml");
+  if (!defaults) return Status::Internal("configs/defaults.yaml is not embedded");
+  StatusOr<Config> config = Config::FromYaml(*defaults, "configs/defaults.yaml");
+  if (!config.ok()) return config.status();
+  if (!config_file.empty()) {
+    StatusOr<std::pair<std::string, std::string>> text = ResolveConfigText(config_file);
+    if (!text.ok()) return text.status();
+    VANTAGE_RETURN_IF_ERROR(config->MergeYaml(text->first, text->second));
+  }
+  for (const std::string& o : overrides) VANTAGE_RETURN_IF_ERROR(config->Set(o));
+  return config;
+}
+
+namespace {
+
+// Everything one closed-loop run needs, read and validated from a Config.
+struct Settings {
+  sim::WorldConfig world;
+  double offset = 0.0;
+  double max_time = 0.0;
+  double planning_period = 0.2;
+  AlignmentType alignment = AlignmentType::kSe3;
+  sim::SimulatorOptions sim;
+  SlamOptions slam;
+  InformationMapOptions map;
+  std::string planner;
+  PlannerParams planner_params;
+};
+
+// Reads `key` as text for the planner factory, which parses and range-checks it; its errors
+// name the factory key, ours add the config location.
+struct Reader {
+  const Config& c;
+  Status status;
+  double Real(const std::string& key, double lo, double hi) {
+    if (!status.ok()) return 0.0;
+    StatusOr<double> v = c.GetDouble(key, lo, hi);
+    if (!v.ok()) status = v.status();
+    return v.ok() ? *v : 0.0;
+  }
+  int Int(const std::string& key, int lo, int hi) {
+    if (!status.ok()) return 0;
+    StatusOr<std::int64_t> v = c.GetInt(key, lo, hi);
+    if (!v.ok()) status = v.status();
+    return v.ok() ? static_cast<int>(*v) : 0;
+  }
+  bool Bool(const std::string& key) {
+    if (!status.ok()) return false;
+    StatusOr<bool> v = c.GetBool(key);
+    if (!v.ok()) status = v.status();
+    return v.ok() && *v;
+  }
+  std::string Choice(const std::string& key, const std::vector<std::string>& choices) {
+    if (!status.ok()) return "";
+    StatusOr<std::string> v = c.GetChoice(key, choices);
+    if (!v.ok()) status = v.status();
+    return v.ok() ? *v : "";
+  }
+  std::string Text(const std::string& key) {
+    if (!status.ok()) return "";
+    StatusOr<std::string> v = c.GetString(key);
+    if (!v.ok()) status = v.status();
+    return v.ok() ? *v : "";
+  }
+};
+
+// Config key -> planner-factory key (vantage/experiments/planner_factory.h), per planner.
+struct PlannerKey {
+  const char* config_key;
+  const char* factory_key;
+  std::vector<std::string> planners;  // empty: all planners
+};
+const std::vector<PlannerKey>& PlannerKeys() {
+  static const std::vector<PlannerKey> keys = {
+      {"sampling.p_min", "sampling.min_radius", {}},
+      {"sampling.delta_d", "sampling.radius_step", {}},
+      {"sampling.n_ap", "sampling.num_anchor_points", {}},
+      {"sampling.n_sp", "sampling.num_samples", {}},
+      {"sampling.delta_theta_deg", "sampling.angle_step_deg", {}},
+      {"gain.d_n", "gain.neighborhood_radius", {}},
+      {"gain.motion_penalty", "gain.motion_penalty", {}},
+      {"gain.normalization", "gain.normalization", {}},
+      {"usv.num_yaws", "num_yaws", {"usv"}},
+      {"mst.num_samples", "num_samples", {"mst"}},
+      {"mst.max_distance", "max_distance", {"mst"}},
+      {"polynomial.degree", "degree", {"iglov"}},
+      {"polynomial.fit", "fit", {"iglov"}},
+      {"polynomial.best_point", "best_point", {"iglov"}},
+      {"horizon.length", "horizon", {"iglov"}},
+      {"horizon.lambda_info", "lambda_info", {"iglov"}},
+      {"horizon.lambda_smo", "lambda_smo", {"iglov"}},
+      {"horizon.variables", "variables", {"iglov"}},
+      {"horizon.constrain_gimbal", "constrain_gimbal", {"iglov"}},
+      {"solver.name", "solver", {"iglov"}},
+  };
+  return keys;
+}
+
+StatusOr<Settings> ReadSettings(const Config& c, std::uint64_t seed) {
+  Settings s;
+  Reader r{c, Status::Ok()};
+  const std::string scenario = r.Text("experiment.scenario");
+  s.offset = r.Real("experiment.offset", -5.0, 5.0);
+  s.max_time = r.Real("experiment.max_time", 0.0, 1e6);
+  s.planning_period = 1.0 / r.Real("experiment.planning_rate", 0.1, 100.0);
+  const std::string alignment = r.Choice("experiment.ape_alignment", {"none", "se3", "sim3"});
+  s.alignment = alignment == "none" ? AlignmentType::kNone
+                : alignment == "sim3" ? AlignmentType::kSim3 : AlignmentType::kSe3;
+
+  s.sim.seed = seed;
+  s.sim.camera_rate = r.Real("camera.rate", 1.0, 120.0);
+  s.sim.robot.speed = r.Real("robot.speed", 0.05, 20.0);
+  s.sim.robot.vibration_amplitude = r.Real("robot.vibration_amplitude", 0.0, 0.5);
+  CameraIntrinsics& cam = s.sim.observer.intrinsics;
+  cam.width = r.Int("camera.width", 16, 10000);
+  cam.height = r.Int("camera.height", 16, 10000);
+  const double fov_h = r.Real("camera.fov_h_deg", 1.0, 179.0) * kDegToRad;
+  const double fov_v = r.Real("camera.fov_v_deg", 1.0, 179.0) * kDegToRad;
+  cam.fx = 0.5 * cam.width / std::tan(0.5 * fov_h);
+  cam.fy = 0.5 * cam.height / std::tan(0.5 * fov_v);
+  cam.cx = 0.5 * cam.width;
+  cam.cy = 0.5 * cam.height;
+  cam.max_range = r.Real("camera.max_range", 0.5, 100.0);
+  s.sim.observer.max_features = r.Int("camera.max_features", 10, 100000);
+  s.sim.observer.pixel_noise_variance = r.Real("camera.pixel_noise_variance", 0.0, 100.0);
+  s.sim.observer.depth_noise_coefficient = r.Real("camera.depth_noise_coefficient", 0.0, 1.0);
+  s.sim.observer.wrong_association_fraction = r.Real("camera.wrong_association_fraction", 0.0, 0.5);
+  s.sim.observer.exposure_time = r.Real("camera.exposure_time", 0.0, 0.2);
+  s.sim.gimbal.stabilize_pitch = r.Bool("gimbal.stabilize_pitch");
+  s.sim.gimbal.yaw.max_rate = s.sim.gimbal.pitch.max_rate = r.Real("gimbal.max_rate", 0.01, 100.0);
+  s.sim.gimbal.yaw.max_accel = s.sim.gimbal.pitch.max_accel = r.Real("gimbal.max_accel", 0.01, 1000.0);
+  s.sim.initial_pitch = r.Real("gimbal.initial_pitch_deg", -30.0, 80.0) * kDegToRad;
+
+  s.slam.min_inliers = r.Int("slam.min_inliers", 3, 10000);
+  s.slam.ba_window_size = r.Int("slam.ba_window_size", 2, 100);
+  s.slam.pixel_sigma = std::sqrt(s.sim.observer.pixel_noise_variance);
+  s.slam.depth_sigma_coefficient = s.sim.observer.depth_noise_coefficient;
+
+  s.map.resolution = r.Real("map.resolution", 0.01, 100.0);
+  const std::string criterion = r.Choice("map.criterion", {"trace", "logdet", "mineig"});
+  s.map.fisher.criterion = criterion == "logdet" ? FisherCriterion::kLogDet
+                           : criterion == "mineig" ? FisherCriterion::kMinEigenvalue
+                                                   : FisherCriterion::kTrace;
+
+  s.planner = r.Choice("planner.name", PlannerNames());
+  if (!r.status.ok()) return r.status;
+  for (const PlannerKey& k : PlannerKeys()) {
+    const bool applies = k.planners.empty() ||
+                         std::find(k.planners.begin(), k.planners.end(), s.planner) != k.planners.end();
+    if (!applies) continue;
+    s.planner_params[k.factory_key] = r.Text(k.config_key);
+  }
+  if (s.planner == "iglov") {
+    // 0 means "no limit" in the config; the planner's default is already unlimited.
+    const double max_change = r.Real("horizon.max_angle_change_deg", 0.0, 360.0);
+    if (max_change > 0.0) s.planner_params["max_angle_change_deg"] = std::to_string(max_change);
+  }
+  if (s.planner == "mst") s.planner_params["seed"] = std::to_string(seed);
+  // The planner knows the robot's own gimbal geometry and limits (not a ground-truth leak).
+  const Eigen::Vector3d mount = s.sim.gimbal.mount_translation;
+  s.planner_params["gimbal.mount_x"] = std::to_string(mount.x());
+  s.planner_params["gimbal.mount_y"] = std::to_string(mount.y());
+  s.planner_params["gimbal.mount_z"] = std::to_string(mount.z());
+  if (!r.status.ok()) return r.status;
+
+  StatusOr<std::pair<std::string, std::string>> world_text = ResolveConfigText("worlds/" + scenario + ".yaml");
+  if (!world_text.ok()) {
+    world_text = ResolveConfigText(scenario);  // a world file path
+    if (!world_text.ok()) {
+      return Status::NotFound(c.Where("experiment.scenario") + ": key 'experiment.scenario': " +
+                              world_text.status().message());
+    }
+  }
+  StatusOr<sim::WorldConfig> world = sim::LoadWorldConfigFromString(world_text->first, world_text->second);
+  if (!world.ok()) return world.status();
+  s.world = std::move(*world);
+
+  std::string why;
+  if (!s.sim.IsValid(&why)) return Status::InvalidArgument("simulator options: " + why);
+  if (!s.slam.IsValid(&why)) return Status::InvalidArgument("slam options: " + why);
+  if (!s.map.IsValid(&why)) return Status::InvalidArgument("map options: " + why);
+  return s;
+}
+
+struct GimbalLogRow {
+  double time, distance, commanded_yaw, yaw, pitch;
+};
+
+struct LoopResult {
+  RunOutcome outcome = RunOutcome::kOk;
+  std::string message;
+  StampedTrajectory estimate, ground_truth;  // camera poses, same stamps
+  std::vector<Eigen::Isometry3d> truth_by_frame;  // ground-truth camera pose of frame i
+  std::vector<GimbalLogRow> gimbal_log;
+  std::vector<double> planning_times, objectives, solver_iterations;
+  int plan_fallbacks = 0;
+  int frames = 0, keyframes = 0;
+  std::size_t map_points = 0;
+  double distance = 0.0, duration = 0.0, failure_time = 0.0;
+  Eigen::Vector3d failure_position = Eigen::Vector3d::Zero();
+};
+
+StatusOr<LoopResult> RunLoop(const Settings& s) {
+  StatusOr<sim::World> world = sim::World::Create(s.world.world);
+  if (!world.ok()) return world.status();
+  StatusOr<sim::Polyline> path = s.world.TrajectoryWithOffset(s.offset);
+  if (!path.ok()) return path.status();
+  StatusOr<sim::Simulator> simulator = sim::Simulator::Create(&*world, *path, s.sim);
+  if (!simulator.ok()) return simulator.status();
+  StatusOr<InformationMap> map = InformationMap::Create(s.map);
+  if (!map.ok()) return map.status();
+  StatusOr<std::unique_ptr<Planner>> planner = CreatePlanner(s.planner, s.planner_params);
+  if (!planner.ok()) return planner.status();
+
+  const Eigen::Isometry3d mount = simulator->gimbal().MountPose();
+  auto base_from_camera = [mount](double yaw, double pitch) {
+    return sim::Gimbal::CameraPose(Eigen::Isometry3d::Identity(), mount, yaw, pitch);
+  };
+  SlamOptions slam_options = s.slam;
+  slam_options.base_from_camera = base_from_camera;
+  bool slam_initialised = false;
+  std::optional<RgbdSlam> slam;
+
+  LoopResult out;
+  std::optional<Eigen::Vector3d> previous_landing;
+  double next_plan_time = 0.0;
+  double commanded_yaw = simulator->gimbal().commanded_yaw();
+  while (!simulator->Done()) {
+    if (s.max_time > 0.0 && simulator->time() > s.max_time) break;
+    StatusOr<sim::SimulatedFrame> frame = simulator->NextFrame();
+    if (!frame.ok()) return frame.status();
+    if (!slam_initialised) {
+      // The robot starts from a known pose: the SLAM frame is the world frame at t = 0.
+      slam_options.initial_pose = frame->T_world_camera;
+      slam.emplace(slam_options, s.sim.observer.intrinsics);
+      slam_initialised = true;
+    }
+    StatusOr<TrackResult> track = slam->ProcessFrame(frame->observation.frame);
+    if (!track.ok()) return track.status();
+    ++out.frames;
+    out.truth_by_frame.push_back(frame->T_world_camera);
+    out.distance = frame->base.arc_length;
+    out.duration = frame->observation.frame.time;
+    for (const MapPointUpdate& u : slam->TakeMapUpdates()) {
+      Status st;
+      switch (u.kind) {
+        case MapPointUpdate::Kind::kInserted: st = map->Insert(u.id, u.position); break;
+        case MapPointUpdate::Kind::kMoved: st = map->Move(u.id, u.position); break;
+        case MapPointUpdate::Kind::kRemoved: st = map->Remove(u.id); break;
+      }
+      if (!st.ok()) return Status::Internal("map update from SLAM rejected: " + st.message());
+    }
+    if (track->status == TrackStatus::kLost) {
+      out.outcome = RunOutcome::kTrackingLost;
+      out.failure_time = track->time;
+      out.failure_position = frame->T_world_camera.translation();
+      out.message = "tracking lost at t = " + std::to_string(track->time) + " s (frame " +
+                    std::to_string(track->frame_index) + ", " + std::to_string(track->num_inliers) +
+                    " inliers)";
+      break;
+    }
+    if (track->status != TrackStatus::kOk) continue;
+    if (track->is_keyframe) ++out.keyframes;
+    const double t = frame->observation.frame.time;
+    if (t + 1e-9 < next_plan_time) continue;
+    next_plan_time = t + s.planning_period;
+
+    // The planner's view of the robot: the SLAM's camera pose and the gimbal encoders.
+    const Frame& f = frame->observation.frame;
+    const Eigen::Isometry3d T_wb_est = track->pose * base_from_camera(f.gimbal_yaw, f.gimbal_pitch).inverse();
+    PlanningInput input;
+    input.map = &*map;
+    input.time = t;
+    input.base_pose = T_wb_est;
+    input.previous_landing_point = previous_landing;
+    // Future positions: the known path's displacements from now, applied to the estimate.
+    const sim::BaseState now = simulator->robot().StateAt(t);
+    for (int k = 1; k <= 32; ++k) {  // more than any horizon needs; planners take the first L
+      const sim::BaseState future = simulator->robot().StateAt(t + k * s.planning_period);
+      input.future_base_positions.push_back(T_wb_est.translation() + future.pose.translation() -
+                                            now.pose.translation());
+      if (future.finished) break;
+    }
+    input.base_velocity = (simulator->robot().StateAt(t + s.planning_period).pose.translation() -
+                           now.pose.translation()) / s.planning_period;
+    PlanResult plan = (*planner)->Plan(input);
+    if (plan.status == PlanStatus::kFailed) {
+      return Status::NumericalFailure("planner " + s.planner + " failed at t = " +
+                                      std::to_string(t) + ": " + plan.message);
+    }
+    if (plan.status != PlanStatus::kOk) ++out.plan_fallbacks;
+    out.planning_times.push_back(plan.planning_time_seconds);
+    out.objectives.push_back(plan.objective);
+    if (plan.solver_summary) out.solver_iterations.push_back(plan.solver_summary->iterations);
+    previous_landing = plan.landing_point;
+    double pitch_command = plan.pitch;
+    if (s.sim.gimbal.stabilize_pitch) {
+      // A stabilised gimbal takes the optical axis' depression below the horizon.
+      const Eigen::Vector3d d = plan.landing_point - track->pose.translation();
+      pitch_command = std::atan2(-d.z(), d.head<2>().norm());
+    }
+    simulator->CommandGimbal(plan.yaw, pitch_command);
+    commanded_yaw = plan.yaw;
+    out.gimbal_log.push_back({t, frame->base.arc_length, commanded_yaw, frame->gimbal.yaw, frame->gimbal.pitch});
+  }
+  if (slam) {
+    for (const StampedPose& p : slam->Trajectory()) {
+      if (p.frame_index < 0 || static_cast<size_t>(p.frame_index) >= out.truth_by_frame.size()) continue;
+      out.estimate.timestamps.push_back(p.time);
+      out.estimate.poses.push_back(p.pose);
+      out.ground_truth.timestamps.push_back(p.time);
+      out.ground_truth.poses.push_back(out.truth_by_frame[static_cast<size_t>(p.frame_index)]);
+    }
+    out.map_points = map->num_points();
+  }
+  return out;
+}
+
+double Mean(const std::vector<double>& v) {
+  if (v.empty()) return std::nan("");
+  double s = 0.0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+}  // namespace
+
+Status ValidateExperimentConfig(const Config& config) {
+  StatusOr<Settings> s = ReadSettings(config, 0);
+  if (!s.ok()) return s.status();
+  StatusOr<std::unique_ptr<Planner>> planner = CreatePlanner(s->planner, s->planner_params);
+  if (planner.ok()) return Status::Ok();
+  // Name the config key (and where it was set) instead of the planner factory's key.
+  std::string message = planner.status().message();
+  for (const PlannerKey& k : PlannerKeys()) {
+    const std::string factory = std::string("planner option '") + k.factory_key + "'";
+    const size_t at = message.find(factory);
+    if (at != std::string::npos) {
+      message = config.Where(k.config_key) + ": key '" + k.config_key + "'" +
+                message.substr(at + factory.size());
+      break;
+    }
+  }
+  return Status(planner.status().code(), "planner '" + s->planner + "': " + message);
+}
+
+RunRecord RunExperiment(const Config& base, const RunSpec& spec, const std::string& artifacts_dir) {
+  const auto start = std::chrono::steady_clock::now();
+  RunRecord rec;
+  rec.run_id = spec.id;
+  rec.params = spec.params;
+  rec.seed = spec.seed;
+  const Provenance prov = CurrentProvenance();
+  rec.version = prov.version;
+  rec.git_sha = prov.git_sha;
+  rec.host = prov.host;
+  auto finish = [&](RunRecord r) {
+    r.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  };
+
+  Config config = base;
+  for (const auto& [key, value] : spec.params) {
+    if (key == kConfigHashParam) continue;  // identifies the base config, not a setting
+    Status st = config.Set(key + "=" + value);
+    if (!st.ok()) {
+      rec.outcome = RunOutcome::kError;
+      rec.message = st.message();
+      return finish(rec);
+    }
+  }
+  rec.config_hash = config.Hash();
+  StatusOr<Settings> settings = ReadSettings(config, spec.seed);
+  if (!settings.ok()) {
+    rec.outcome = RunOutcome::kError;
+    rec.message = settings.status().message();
+    return finish(rec);
+  }
+  StatusOr<LoopResult> loop = RunLoop(*settings);
+  if (!loop.ok()) {
+    rec.outcome = RunOutcome::kError;
+    rec.message = loop.status().ToString();
+    return finish(rec);
+  }
+  rec.outcome = loop->outcome;
+  rec.message = loop->message;
+  rec.failure_time = loop->failure_time;
+  rec.failure_x = loop->failure_position.x();
+  rec.failure_y = loop->failure_position.y();
+  rec.failure_z = loop->failure_position.z();
+  rec.metrics["frames"] = loop->frames;
+  rec.metrics["keyframes"] = loop->keyframes;
+  rec.metrics["map_points"] = static_cast<double>(loop->map_points);
+  rec.metrics["distance_m"] = loop->distance;
+  rec.metrics["duration_s"] = loop->duration;
+  rec.metrics["plan_fallbacks"] = loop->plan_fallbacks;
+  rec.metrics["planning_time_mean_ms"] = 1e3 * Mean(loop->planning_times);
+  rec.metrics["objective_mean"] = Mean(loop->objectives);
+  rec.metrics["solver_iterations_mean"] = Mean(loop->solver_iterations);
+  double yaw_abs = 0.0, yaw_step_sq = 0.0;
+  for (size_t i = 0; i < loop->gimbal_log.size(); ++i) {
+    yaw_abs += std::abs(loop->gimbal_log[i].yaw);
+    if (i > 0) yaw_step_sq += std::pow(loop->gimbal_log[i].commanded_yaw - loop->gimbal_log[i - 1].commanded_yaw, 2);
+  }
+  const double n_log = static_cast<double>(loop->gimbal_log.size());
+  rec.metrics["yaw_abs_mean_rad"] = n_log > 0 ? yaw_abs / n_log : std::nan("");
+  rec.metrics["yaw_command_step_rms_rad"] = n_log > 1 ? std::sqrt(yaw_step_sq / (n_log - 1)) : std::nan("");
+  if (loop->estimate.size() >= 3) {
+    EvaluationOptions ev;
+    ev.alignment.type = settings->alignment;
+    StatusOr<Evaluation> ape = EvaluateApe(loop->ground_truth, loop->estimate, ev, PoseRelation::kTranslationPart);
+    if (ape.ok()) {
+      const ErrorStatistics& st = ape->result.stats;
+      rec.metrics["ape_rmse"] = st.rmse;
+      rec.metrics["ape_mean"] = st.mean;
+      rec.metrics["ape_median"] = st.median;
+      rec.metrics["ape_std"] = st.std;
+      rec.metrics["ape_min"] = st.min;
+      rec.metrics["ape_max"] = st.max;
+      rec.metrics["ape_poses"] = static_cast<double>(ape->num_matched);
+    } else if (rec.outcome == RunOutcome::kOk) {
+      rec.outcome = RunOutcome::kError;
+      rec.message = "APE: " + ape.status().message();
+    }
+    ev.alignment.type = AlignmentType::kNone;
+    StatusOr<Evaluation> raw = EvaluateApe(loop->ground_truth, loop->estimate, ev, PoseRelation::kTranslationPart);
+    if (raw.ok()) rec.metrics["ape_unaligned_rmse"] = raw->result.stats.rmse;
+  } else if (rec.outcome == RunOutcome::kOk) {
+    rec.outcome = RunOutcome::kError;
+    rec.message = "fewer than 3 tracked poses: no APE";
+  }
+  if (!artifacts_dir.empty()) {
+    const fs::path dir = fs::path(artifacts_dir) / spec.id;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    Status st = ec ? Status::IoError(dir.string() + ": cannot create folder") : Status::Ok();
+    if (st.ok()) st = WriteTumTrajectory((dir / "estimate_tum.txt").string(), loop->estimate);
+    if (st.ok()) st = WriteTumTrajectory((dir / "ground_truth_tum.txt").string(), loop->ground_truth);
+    if (st.ok()) {
+      std::ostringstream csv;
+      csv.precision(17);
+      csv << "time,distance,commanded_yaw,yaw,pitch\n";
+      for (const GimbalLogRow& g : loop->gimbal_log) {
+        csv << g.time << "," << g.distance << "," << g.commanded_yaw << "," << g.yaw << "," << g.pitch << "\n";
+      }
+      st = WriteFileAtomically((dir / "gimbal.csv").string(), csv.str());
+    }
+    if (st.ok()) {
+      std::ostringstream csv;
+      csv.precision(17);
+      csv << "planning_time_s,objective\n";
+      for (size_t i = 0; i < loop->planning_times.size(); ++i) {
+        csv << loop->planning_times[i] << "," << loop->objectives[i] << "\n";
+      }
+      st = WriteFileAtomically((dir / "planning.csv").string(), csv.str());
+    }
+    if (st.ok()) st = WriteFileAtomically((dir / "config.yaml").string(), config.ToYaml());
+    if (!st.ok()) {
+      rec.outcome = RunOutcome::kError;
+      rec.message = "artifacts: " + st.message();
+    }
+  }
+  return finish(rec);
+}
+
+}  // namespace vantage
