@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -111,6 +112,7 @@ int RunMapStats(const MapStatsArgs& args) {
   }
   InformationMap& map = *created;
   const auto t1 = Clock::now();
+  const std::clock_t cpu1 = std::clock();
   for (std::size_t i = 0; i < points->size(); ++i) {
     const Status s = map.Insert(i, (*points)[i].position);
     if (!s.ok()) {
@@ -119,6 +121,9 @@ int RunMapStats(const MapStatsArgs& args) {
     }
   }
   const auto t2 = Clock::now();
+  const std::clock_t cpu2 = std::clock();
+  // CPU time as well as wall time: on a shared machine the wall time includes waiting.
+  const double insert_cpu_s = static_cast<double>(cpu2 - cpu1) / CLOCKS_PER_SEC;
   const double generate_s = std::chrono::duration<double>(t1 - t0).count();
   const double insert_s = std::chrono::duration<double>(t2 - t1).count();
 
@@ -159,8 +164,10 @@ int RunMapStats(const MapStatsArgs& args) {
     print("I (Eq. 9)", weighted);
   }
   std::cout << "  generation      " << generate_s * 1e3 << " ms\n"
-            << "  insertion       " << insert_s * 1e3 << " ms ("
-            << (insert_s > 0 ? double(map.num_points()) / insert_s / 1e6 : 0.0) << " M points/s)\n";
+            << "  insertion       " << insert_s * 1e3 << " ms wall, " << insert_cpu_s * 1e3
+            << " ms CPU ("
+            << (insert_cpu_s > 0 ? double(map.num_points()) / insert_cpu_s / 1e6 : 0.0)
+            << " M points/s CPU)\n";
 
   if (!args.export_dir.empty()) {
     std::error_code ec;
