@@ -166,7 +166,7 @@ void BM_ForEachVoxelWithin(benchmark::State& state) {
   for (auto _ : state) {
     double sum = 0.0;
     map.ForEachVoxelWithin(centres[k++ & 1023], 0.8, [&](const VoxelView& v) {
-      sum += map.Weighted(kCamera, v.key);
+      sum += map.Weighted(kCamera, v);
       ++visited;
     });
     benchmark::DoNotOptimize(sum);

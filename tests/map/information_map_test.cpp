@@ -248,6 +248,7 @@ TEST(InformationMap, ForEachVoxelWithinMatchesBruteForce) {
     ASSERT_TRUE(map.Insert(id, {u(rng), u(rng), 0.3 * u(rng)}).ok());
   std::vector<VoxelView> all;
   map.ForEachVoxel([&](const VoxelView& v) { all.push_back(v); });
+  const Eigen::Vector3d camera(0.5, 0.5, 1.5);
   for (double radius : {0.0, 0.3, 0.8, 1.7, 50.0}) {  // 50 m: the all-voxel code path
     for (int trial = 0; trial < 10; ++trial) {
       const Eigen::Vector3d center(u(rng), u(rng), 0.2 * u(rng));
@@ -259,6 +260,7 @@ TEST(InformationMap, ForEachVoxelWithinMatchesBruteForce) {
         EXPECT_TRUE(got.insert({v.key.x, v.key.y, v.key.z}).second) << "visited twice";
         EXPECT_EQ(v.count, map.Count(v.key));
         EXPECT_DOUBLE_EQ(v.distribution, map.Distribution(v.key));
+        EXPECT_DOUBLE_EQ(map.Weighted(camera, v), map.Weighted(camera, v.key));
       });
       EXPECT_EQ(got, expected) << "radius " << radius;
     }

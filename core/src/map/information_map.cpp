@@ -425,6 +425,10 @@ double InformationMap::Weighted(const Eigen::Vector3d& camera, const VoxelKey& k
          FisherInformation(impl_->options.fisher, camera, impl_->CenterOf(key));
 }
 
+double InformationMap::Weighted(const Eigen::Vector3d& camera, const VoxelView& v) const {
+  return v.distribution * FisherInformation(impl_->options.fisher, camera, v.center);
+}
+
 double InformationMap::Layer(InformationLayer layer, const Eigen::Vector3d& camera,
                              const VoxelKey& key) const {
   switch (layer) {

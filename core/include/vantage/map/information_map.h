@@ -122,6 +122,9 @@ class InformationMap {
   // I = I^D · I^F (Eq. 9); 0 for an empty voxel.
   double Weighted(const Eigen::Vector3d& camera, const VoxelKey& key) const;
   double Layer(InformationLayer layer, const Eigen::Vector3d& camera, const VoxelKey& key) const;
+  // Eq. 9 for a voxel handed to an iteration callback: v.distribution · I^F(camera, v.center),
+  // without a second lookup (equal to Weighted(camera, v.key)).
+  double Weighted(const Eigen::Vector3d& camera, const VoxelView& v) const;
 
   // Calls f for every occupied voxel whose centre lies within `radius` of `center`
   // (S_np of Eq. 12). Cost proportional to min(voxels in the ball's bounding box, occupied
