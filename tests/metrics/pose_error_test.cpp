@@ -249,6 +249,8 @@ TEST(Rpe, OptionsAndEmptyPairsAreErrors) {
   std::string error;
   opt.delta = 1.5;
   EXPECT_FALSE(opt.IsValid(&error));
+  opt.delta = 1e300;  // would overflow the index step
+  EXPECT_FALSE(opt.IsValid(&error));
   opt.delta = 0.0;
   EXPECT_FALSE(opt.IsValid(&error));
   opt.delta_unit = DeltaUnit::kMeters;

@@ -185,9 +185,13 @@ bool RpeOptions::IsValid(std::string* error) const {
     if (error) *error = "delta must be finite";
     return false;
   }
-  if (delta_unit == DeltaUnit::kFrames && (delta < 1.0 || delta != std::floor(delta))) {
+  // Frame deltas are converted to an index step: keep them exactly representable.
+  constexpr double kMaxFrameDelta = 9007199254740992.0;  // 2^53
+  if (delta_unit == DeltaUnit::kFrames &&
+      (delta < 1.0 || delta != std::floor(delta) || delta > kMaxFrameDelta)) {
     if (error)
-      *error = "delta must be an integer >= 1 for delta unit frames (got " + Format(delta) + ")";
+      *error =
+          "delta must be an integer in [1, 2^53] for delta unit frames (got " + Format(delta) + ")";
     return false;
   }
   if (delta_unit == DeltaUnit::kMeters && !(delta > 0.0)) {

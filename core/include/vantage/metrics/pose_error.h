@@ -89,7 +89,7 @@ struct RpeOptions {
   double delta = 1.0;
   DeltaUnit delta_unit = DeltaUnit::kFrames;
 
-  // delta finite; frames: an integer ≥ 1; meters: > 0.
+  // delta finite; frames: an integer in [1, 2^53]; meters: > 0.
   bool IsValid(std::string* error) const;
 };
 
