@@ -538,6 +538,20 @@ TEST(SolverContract, WrongSizedStartIsInvalid) {
   }
 }
 
+TEST(SolverContract, GdDivergenceIsReportedNotReturned) {
+  // step = 1 is far above 2/L for the quadratic chain (L ≈ 22): the iterates grow
+  // geometrically until they overflow. gd must report it and return the best point seen.
+  auto gd = CreateSolver("gd", {{"step", "1"}, {"max_iterations", "100000"}});
+  ASSERT_TRUE(gd.ok());
+  const CostGraph g = QuadraticChain();
+  std::vector<double> x = {0, 0, 0, 0};
+  const SolverSummary s = (*gd)->Solve(g, x);
+  ExpectContract(g, x, s, "gd");
+  EXPECT_EQ(s.termination, TerminationType::kNumericalFailure) << s.BriefReport();
+  EXPECT_FALSE(s.IsUsable());
+  EXPECT_LE(s.final_objective, s.initial_objective);
+}
+
 // ---- failing terms ---------------------------------------------------------------------
 enum class Failure { kReturnsFalse, kReturnsNaN, kThrows, kFailsAboveHalf };
 
