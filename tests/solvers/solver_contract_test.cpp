@@ -92,6 +92,8 @@ std::vector<SolverSpec> ContractSolvers() {
   out.push_back(Spec("nlopt:LN_BOBYQA", {}, Accuracy::kDerivativeFree));
   out.push_back(Spec("nlopt:LN_COBYLA", {}, Accuracy::kDerivativeFree, false, true));
   out.push_back(Spec("nlopt:GN_DIRECT_L", {}, Accuracy::kGlobal, false, false, true));
+  out.push_back(
+      Spec("nlopt:AUGLAG", {{"local_algorithm", "LD_LBFGS"}}, Accuracy::kPrecise, false, true));
   return out;
 }
 
@@ -418,6 +420,8 @@ void ExpectContract(const CostGraph& g, const std::vector<double>& x, const Solv
                     const std::string& name) {
   EXPECT_EQ(s.solver, name);
   EXPECT_GE(s.wall_time_seconds, 0.0);
+  EXPECT_GE(s.iterations, 0);
+  EXPECT_FALSE(s.message.empty()) << "every summary explains its termination";
   for (size_t i = 0; i < x.size(); ++i) {
     EXPECT_GE(x[i], g.lower_bounds()[i]);
     EXPECT_LE(x[i], g.upper_bounds()[i]);
