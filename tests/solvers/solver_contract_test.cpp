@@ -92,6 +92,8 @@ std::vector<SolverSpec> ContractSolvers() {
   out.push_back(Spec("nlopt:LN_BOBYQA", {}, Accuracy::kDerivativeFree));
   out.push_back(Spec("nlopt:LN_COBYLA", {}, Accuracy::kDerivativeFree, false, true));
   out.push_back(Spec("nlopt:GN_DIRECT_L", {}, Accuracy::kGlobal, false, false, true));
+  out.push_back(
+      Spec("nlopt:AUGLAG", {{"local_algorithm", "LD_LBFGS"}}, Accuracy::kPrecise, false, true));
   return out;
 }
 
@@ -418,6 +420,8 @@ void ExpectContract(const CostGraph& g, const std::vector<double>& x, const Solv
                     const std::string& name) {
   EXPECT_EQ(s.solver, name);
   EXPECT_GE(s.wall_time_seconds, 0.0);
+  EXPECT_GE(s.iterations, 0);
+  EXPECT_FALSE(s.message.empty()) << "every summary explains its termination";
   for (size_t i = 0; i < x.size(); ++i) {
     EXPECT_GE(x[i], g.lower_bounds()[i]);
     EXPECT_LE(x[i], g.upper_bounds()[i]);
@@ -536,6 +540,20 @@ TEST(SolverContract, WrongSizedStartIsInvalid) {
     EXPECT_EQ(s.termination, TerminationType::kInvalidProblem);
     EXPECT_EQ(x, (std::vector<double>{1.0, 2.0, 3.0}));
   }
+}
+
+TEST(SolverContract, GdDivergenceIsReportedNotReturned) {
+  // step = 1 is far above 2/L for the quadratic chain (L ≈ 22): the iterates grow
+  // geometrically until they overflow. gd must report it and return the best point seen.
+  auto gd = CreateSolver("gd", {{"step", "1"}, {"max_iterations", "100000"}});
+  ASSERT_TRUE(gd.ok());
+  const CostGraph g = QuadraticChain();
+  std::vector<double> x = {0, 0, 0, 0};
+  const SolverSummary s = (*gd)->Solve(g, x);
+  ExpectContract(g, x, s, "gd");
+  EXPECT_EQ(s.termination, TerminationType::kNumericalFailure) << s.BriefReport();
+  EXPECT_FALSE(s.IsUsable());
+  EXPECT_LE(s.final_objective, s.initial_objective);
 }
 
 // ---- failing terms ---------------------------------------------------------------------
