@@ -54,24 +54,30 @@ double Bearing(const Eigen::Vector3d& p, const Eigen::Vector3d& from) {
 TEST(LocalInformation, MatchesDirectMapQueries) {
   const InformationMap map = MakeMap(8.0, 3, -2.0, 2.0, 1.0, 4.0);
   const Eigen::Vector3d camera(0.1, -0.2, 0.5);
-  const LocalInformation local = LocalInformation::Gather(map, camera, 7.5);
-  ASSERT_FALSE(local.empty());
+  const LocalInformation eager = LocalInformation::Gather(map, camera, 7.5);
+  const LocalInformation lazy = LocalInformation::OnDemand(map, camera, 7.5);
+  ASSERT_FALSE(eager.empty());
   std::mt19937_64 rng(2);
-  std::uniform_real_distribution<double> u(-5.0, 5.0);
-  for (int trial = 0; trial < 200; ++trial) {
-    const Eigen::Vector3d p(u(rng), u(rng), 0.1 * u(rng));
-    double expected = 0.0;
-    map.ForEachVoxelWithin(p, 0.8,
-                           [&](const VoxelView& v) { expected += map.Weighted(camera, v.key); });
-    EXPECT_NEAR(local.NeighborhoodInformation(camera, p, 0.8), expected, 1e-9 * (1 + expected));
-    const auto h = local.SurfaceHeight(p.x(), p.y(), 0.4);
-    const auto hm = map.SurfaceHeight(p.x(), p.y(), 0.4);
-    ASSERT_EQ(h.has_value(), hm.has_value());
-    if (h) {
-      EXPECT_NEAR(*h, *hm, 1e-12);
+  for (const LocalInformation* l : {&eager, &lazy}) {
+    const LocalInformation& local = *l;
+    std::uniform_real_distribution<double> u(-5.0, 5.0);
+    for (int trial = 0; trial < 200; ++trial) {
+      const Eigen::Vector3d p(u(rng), u(rng), 0.1 * u(rng));
+      double expected = 0.0;
+      map.ForEachVoxelWithin(p, 0.8,
+                             [&](const VoxelView& v) { expected += map.Weighted(camera, v.key); });
+      EXPECT_NEAR(local.NeighborhoodInformation(camera, p, 0.8), expected, 1e-9 * (1 + expected));
+      const auto h = local.SurfaceHeight(p.x(), p.y(), 0.4);
+      const auto hm = map.SurfaceHeight(p.x(), p.y(), 0.4);
+      ASSERT_EQ(h.has_value(), hm.has_value());
+      if (h) {
+        EXPECT_NEAR(*h, *hm, 1e-12);
+      }
     }
+    EXPECT_FALSE(local.SurfaceHeight(100.0, 0.0, 0.4).has_value());
   }
-  EXPECT_FALSE(local.SurfaceHeight(100.0, 0.0, 0.4).has_value());
+  EXPECT_GT(lazy.num_voxels(), 0u);
+  EXPECT_LT(lazy.num_voxels(), eager.num_voxels());  // fetched only what the queries touched
 }
 
 // Eq. 12 with λ_d = (Σ I)/π: g = S·(1 − |θ|/π); normalisation divides by the largest S.

@@ -51,59 +51,127 @@ bool GainOptions::IsValid(std::string* error) const {
   return true;
 }
 
+void LocalInformation::MakeBox(const InformationMap& map, const Eigen::Vector3d& center,
+                               double radius, int initial_state) {
+  map_ = nullptr;
+  fisher_ = map.options().fisher;
+  resolution_ = map.resolution();
+  cells_.clear();
+  column_top_.clear();
+  column_known_.clear();
+  centers_.clear();
+  distribution_.clear();
+  weighted_.clear();
+  weight_stamp_.clear();
+  stamp_ = 0;
+  camera_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  dims_[0] = dims_[1] = dims_[2] = 0;
+  if (!center.allFinite() || !std::isfinite(radius) || radius < 0.0) return;
+  const auto lo = map.KeyOf(center - Eigen::Vector3d::Constant(radius));
+  const auto hi = map.KeyOf(center + Eigen::Vector3d::Constant(radius));
+  if (!lo || !hi) return;  // outside the key range: nothing to see
+  key_origin_[0] = lo->x;
+  key_origin_[1] = lo->y;
+  key_origin_[2] = lo->z;
+  dims_[0] = hi->x - lo->x + 1;
+  dims_[1] = hi->y - lo->y + 1;
+  dims_[2] = hi->z - lo->z + 1;
+  origin_ = map.CenterOf(*lo);
+  cells_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2], initial_state);
+  const size_t columns = static_cast<size_t>(dims_[0]) * dims_[1];
+  column_top_.assign(columns, std::numeric_limits<double>::quiet_NaN());
+  column_known_.assign(columns, initial_state == kUnknown ? 0 : 1);
+}
+
 LocalInformation LocalInformation::Gather(const InformationMap& map, const Eigen::Vector3d& center,
                                           double radius) {
   LocalInformation local;
-  local.fisher_ = map.options().fisher;
-  local.resolution_ = map.resolution();
-  std::vector<VoxelKey> keys;
+  local.MakeBox(map, center, radius, kEmpty);
+  if (local.cells_.empty()) return local;
   map.ForEachVoxelWithin(center, radius, [&](const VoxelView& v) {
-    keys.push_back(v.key);
+    const int x = v.key.x - local.key_origin_[0];
+    const int y = v.key.y - local.key_origin_[1];
+    const int z = v.key.z - local.key_origin_[2];
+    if (x < 0 || y < 0 || z < 0 || x >= local.dims_[0] || y >= local.dims_[1] ||
+        z >= local.dims_[2]) {
+      return;  // cannot happen for a ball inside its own box; guards rounding at the edges
+    }
+    local.cells_[static_cast<size_t>(local.CellIndex(x, y, z))] =
+        static_cast<int>(local.centers_.size());
     local.centers_.push_back(v.center);
     local.distribution_.push_back(v.distribution);
+    double& top = local.column_top_[static_cast<size_t>(y * local.dims_[0] + x)];
+    if (std::isnan(top) || v.center.z() > top) top = v.center.z();
   });
-  if (keys.empty()) return local;
-  int lo[3] = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max(),
-               std::numeric_limits<int>::max()};
-  int hi[3] = {std::numeric_limits<int>::min(), std::numeric_limits<int>::min(),
-               std::numeric_limits<int>::min()};
-  auto key_of = [](const VoxelKey& k, int axis) {
-    return axis == 0 ? int{k.x} : axis == 1 ? int{k.y} : int{k.z};
-  };
-  for (const VoxelKey& k : keys) {
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], key_of(k, a));
-      hi[a] = std::max(hi[a], key_of(k, a));
-    }
-  }
-  for (int a = 0; a < 3; ++a) local.dims_[a] = hi[a] - lo[a] + 1;
-  const VoxelKey lo_key{static_cast<std::uint16_t>(lo[0]), static_cast<std::uint16_t>(lo[1]),
-                        static_cast<std::uint16_t>(lo[2])};
-  local.origin_ = map.CenterOf(lo_key);
-  local.cells_.assign(static_cast<size_t>(local.dims_[0]) * local.dims_[1] * local.dims_[2], -1);
-  local.column_top_.assign(static_cast<size_t>(local.dims_[0]) * local.dims_[1], -1);
-  for (size_t i = 0; i < keys.size(); ++i) {
-    const int x = keys[i].x - lo[0], y = keys[i].y - lo[1], z = keys[i].z - lo[2];
-    local.cells_[static_cast<size_t>(local.CellIndex(x, y, z))] = static_cast<int>(i);
-    int& top = local.column_top_[static_cast<size_t>(y * local.dims_[0] + x)];
-    top = std::max(top, z);
-  }
-  local.weighted_.assign(keys.size(), 0.0);
+  local.weighted_.assign(local.centers_.size(), 0.0);
+  local.weight_stamp_.assign(local.centers_.size(), 0);
   return local;
 }
 
-void LocalInformation::SetCamera(const Eigen::Vector3d& camera) const {
-  if (camera == camera_) return;
-  camera_ = camera;
-  for (size_t i = 0; i < centers_.size(); ++i) {
+LocalInformation LocalInformation::OnDemand(const InformationMap& map,
+                                            const Eigen::Vector3d& center, double radius) {
+  LocalInformation local;
+  local.ResetOnDemand(map, center, radius);
+  return local;
+}
+
+void LocalInformation::ResetOnDemand(const InformationMap& map, const Eigen::Vector3d& center,
+                                     double radius) {
+  MakeBox(map, center, radius, kUnknown);
+  map_ = &map;
+}
+
+int LocalInformation::Cell(int x, int y, int z) const {
+  int& c = cells_[static_cast<size_t>(CellIndex(x, y, z))];
+  if (c != kUnknown) return c;
+  const VoxelKey key{static_cast<std::uint16_t>(x + key_origin_[0]),
+                     static_cast<std::uint16_t>(y + key_origin_[1]),
+                     static_cast<std::uint16_t>(z + key_origin_[2])};
+  // I^D > 0 for every occupied voxel (μ > 0) and 0 for an empty one: one look-up.
+  const double d = map_->Distribution(key);
+  if (!(d > 0.0)) {
+    c = kEmpty;
+    return c;
+  }
+  c = static_cast<int>(centers_.size());
+  centers_.push_back(origin_ + resolution_ * Eigen::Vector3d(x, y, z));
+  distribution_.push_back(d);
+  weighted_.push_back(0.0);
+  weight_stamp_.push_back(0);
+  return c;
+}
+
+std::optional<double> LocalInformation::ColumnTop(int x, int y) const {
+  const size_t i = static_cast<size_t>(y * dims_[0] + x);
+  if (!column_known_[i]) {
+    column_known_[i] = 1;
+    // A quarter voxel: only this column's centre is within the horizontal radius.
+    constexpr double kColumnRadiusFraction = 0.25;
+    const auto top =
+        map_->SurfaceHeight(origin_.x() + x * resolution_, origin_.y() + y * resolution_,
+                            kColumnRadiusFraction * resolution_);
+    column_top_[i] = top.value_or(std::numeric_limits<double>::quiet_NaN());
+  }
+  if (std::isnan(column_top_[i])) return std::nullopt;
+  return column_top_[i];
+}
+
+double LocalInformation::Weight(int voxel, const Eigen::Vector3d& camera) const {
+  if (!(camera == camera_)) {
+    camera_ = camera;
+    ++stamp_;  // invalidates every cached weight
+  }
+  const size_t i = static_cast<size_t>(voxel);
+  if (weight_stamp_[i] != stamp_) {
+    weight_stamp_[i] = stamp_;
     weighted_[i] = distribution_[i] * FisherInformation(fisher_, camera, centers_[i]);
   }
+  return weighted_[i];
 }
 
 double LocalInformation::NeighborhoodInformation(const Eigen::Vector3d& camera,
                                                  const Eigen::Vector3d& p, double radius) const {
-  if (empty()) return 0.0;
-  SetCamera(camera);
+  if (cells_.empty()) return 0.0;
   const double r2 = radius * radius;
   int lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
@@ -116,11 +184,10 @@ double LocalInformation::NeighborhoodInformation(const Eigen::Vector3d& camera,
   for (int z = lo[2]; z <= hi[2]; ++z) {
     for (int y = lo[1]; y <= hi[1]; ++y) {
       for (int x = lo[0]; x <= hi[0]; ++x) {
-        const int i = cells_[static_cast<size_t>(CellIndex(x, y, z))];
-        if (i < 0) continue;
-        if ((centers_[static_cast<size_t>(i)] - p).squaredNorm() <= r2) {
-          sum += weighted_[static_cast<size_t>(i)];
-        }
+        const Eigen::Vector3d c = origin_ + resolution_ * Eigen::Vector3d(x, y, z);
+        if ((c - p).squaredNorm() > r2) continue;
+        const int i = Cell(x, y, z);
+        if (i >= 0) sum += Weight(i, camera);
       }
     }
   }
@@ -128,7 +195,7 @@ double LocalInformation::NeighborhoodInformation(const Eigen::Vector3d& camera,
 }
 
 std::optional<double> LocalInformation::SurfaceHeight(double x, double y, double radius) const {
-  if (empty()) return std::nullopt;
+  if (cells_.empty()) return std::nullopt;
   const double r2 = radius * radius;
   const int x0 = std::max(0, CeilCell((x - radius - origin_.x()) / resolution_, dims_[0]));
   const int x1 =
@@ -136,26 +203,28 @@ std::optional<double> LocalInformation::SurfaceHeight(double x, double y, double
   const int y0 = std::max(0, CeilCell((y - radius - origin_.y()) / resolution_, dims_[1]));
   const int y1 =
       std::min(dims_[1] - 1, FloorCell((y + radius - origin_.y()) / resolution_, dims_[1]));
-  int best = -1;
+  std::optional<double> best;
   for (int cy = y0; cy <= y1; ++cy) {
     for (int cx = x0; cx <= x1; ++cx) {
-      const int top = column_top_[static_cast<size_t>(cy * dims_[0] + cx)];
-      if (top <= best) continue;
       const double dx = origin_.x() + cx * resolution_ - x;
       const double dy = origin_.y() + cy * resolution_ - y;
-      if (dx * dx + dy * dy <= r2) best = top;
+      if (dx * dx + dy * dy > r2) continue;
+      const std::optional<double> top =
+          map_ != nullptr
+              ? ColumnTop(cx, cy)
+              : (std::isnan(column_top_[static_cast<size_t>(cy * dims_[0] + cx)])
+                     ? std::nullopt
+                     : std::optional<double>(column_top_[static_cast<size_t>(cy * dims_[0] + cx)]));
+      if (top && (!best || *top > *best)) best = top;
     }
   }
-  if (best < 0) return std::nullopt;
-  return origin_.z() + best * resolution_;
+  return best;
 }
 
 void LocalInformation::ForEachWeighted(
     const Eigen::Vector3d& camera,
     const std::function<void(const Eigen::Vector3d&, double)>& f) const {
-  if (empty()) return;
-  SetCamera(camera);
-  for (size_t i = 0; i < centers_.size(); ++i) f(centers_[i], weighted_[i]);
+  for (size_t i = 0; i < centers_.size(); ++i) f(centers_[i], Weight(static_cast<int>(i), camera));
 }
 
 double LandingHeight(const LocalInformation& local, double x, double y, double ground_height,

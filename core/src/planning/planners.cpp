@@ -163,7 +163,7 @@ class PasPlanner final : public Planner {
     const double pitch = FixedViewPitch(o_.common);
     r.landing_point = FixedViewLandingPoint(in, gimbal_, 0.0, pitch, o_.common.fallback_distance);
     const LocalInformation local =
-        LocalInformation::Gather(*in.map, r.landing_point, o_.common.gain.neighborhood_radius);
+        LocalInformation::OnDemand(*in.map, r.landing_point, o_.common.gain.neighborhood_radius);
     r.objective = -local.NeighborhoodInformation(
         gimbal_.CenterInWorld(in.base_pose), r.landing_point, o_.common.gain.neighborhood_radius);
     Finish(in, gimbal_, start, &r);
@@ -252,9 +252,9 @@ class MstPlanner final : public Planner {
     if (Status s = ValidateInput(in); !s.ok()) return Failed(s);
     const Step now = CurrentStep(in, gimbal_);
     const GainOptions& gain = o_.common.gain;
-    const LocalInformation local = LocalInformation::Gather(
-        *in.map, now.camera,
-        o_.max_distance + gain.neighborhood_radius + gain.surface_search_radius);
+    local_.ResetOnDemand(*in.map, now.camera,
+                         o_.max_distance + gain.neighborhood_radius + gain.surface_search_radius);
+    const LocalInformation& local = local_;
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     double best_info = 0.0;
     Eigen::Vector3d best = Eigen::Vector3d::Zero();
@@ -291,6 +291,7 @@ class MstPlanner final : public Planner {
   MstOptions o_;
   GimbalKinematics gimbal_;
   std::mt19937_64 rng_;
+  LocalInformation local_;  // buffers reused across cycles
 };
 
 // ---- RSDT ---------------------------------------------------------------------------------
@@ -303,8 +304,8 @@ class RsdtPlanner final : public Planner {
     const auto start = Clock::now();
     if (Status s = ValidateInput(in); !s.ok()) return Failed(s);
     const Step now = CurrentStep(in, gimbal_);
-    const LocalInformation local =
-        LocalInformation::Gather(*in.map, now.camera, RegionRadius(o_.common));
+    local_.ResetOnDemand(*in.map, now.camera, RegionRadius(o_.common));
+    const LocalInformation& local = local_;
     SampleGrid grid = EvaluateSampleGrid(local, now.camera, now.motion_yaw, now.ground,
                                          o_.common.sampling, o_.common.gain);
     SampleGrid* grids[] = {&grid};
@@ -327,6 +328,7 @@ class RsdtPlanner final : public Planner {
  private:
   RsdtOptions o_;
   GimbalKinematics gimbal_;
+  LocalInformation local_;  // buffers reused across cycles
 };
 
 // ---- IGLOV --------------------------------------------------------------------------------
@@ -351,8 +353,8 @@ class IglovPlanner final : public Planner {
     center /= static_cast<double>(steps.size());
     double spread = 0.0;
     for (const Step& s : steps) spread = std::max(spread, (s.camera - center).norm());
-    const LocalInformation local =
-        LocalInformation::Gather(*in.map, center, spread + RegionRadius(c));
+    local_.ResetOnDemand(*in.map, center, spread + RegionRadius(c));
+    const LocalInformation& local = local_;
 
     std::vector<SampleGrid> grids;
     grids.reserve(steps.size());
@@ -492,6 +494,7 @@ class IglovPlanner final : public Planner {
   GimbalKinematics gimbal_;
   std::unique_ptr<Solver> solver_;
   std::optional<Eigen::Vector3d> last_point_;
+  LocalInformation local_;  // buffers reused across cycles
 };
 
 template <typename P, typename O>

@@ -18,18 +18,19 @@
 // the locally gathered voxels); where the map has none, the robot's ground plane (the
 // horizontal plane through the base origin; base frame x forward, z up, origin on the ground).
 //
-// LocalInformation gathers the occupied voxels near the robot ONCE per planning cycle (one
-// InformationMap::ForEachVoxelWithin query) into a dense local grid, so that the ~200 samples
-// of every horizon step are evaluated by array look-ups instead of map queries. It caches
-// the Eq. 9 weights per camera position; it is not thread-safe.
+// LocalInformation holds the voxels near the robot in a dense local grid for one planning
+// cycle, so that the ~200 samples of every horizon step are evaluated by array look-ups; cells
+// are fetched from the map either all at once (Gather) or on first use (OnDemand, what rsdt,
+// mst and iglov use). It caches the Eq. 9 weights per camera position; not thread-safe.
 //
 // Usage:
-//   auto local = vantage::LocalInformation::Gather(map, camera, radius);
+//   auto local = vantage::LocalInformation::OnDemand(map, camera, radius);
 //   vantage::SampleGrid grid = vantage::EvaluateSampleGrid(local, camera, yaw, ground_z,
 //                                                          sampling, gain);
 //   vantage::NormalizeGains(gain, {&grid});
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -61,35 +62,58 @@ struct GainOptions {
 
 class LocalInformation {
  public:
-  // The occupied voxels of `map` whose centre is within `radius` of `center`.
+  // Eager: every occupied voxel of `map` whose centre is within `radius` of `center` (one
+  // InformationMap::ForEachVoxelWithin query). Does not keep a reference to the map.
   static LocalInformation Gather(const InformationMap& map, const Eigen::Vector3d& center,
                                  double radius);
+  // Lazy: the same box of cells, each fetched from the map on first use (one hash look-up per
+  // cell, one column look-up per terrain column) — far cheaper than Gather when the queries
+  // touch a thin terrain band of a large box. Keeps a pointer to `map`, which must outlive it.
+  // Within the box (not only the ball) every cell is visible.
+  static LocalInformation OnDemand(const InformationMap& map, const Eigen::Vector3d& center,
+                                   double radius);
+  // OnDemand in place, reusing this object's buffers (planners keep one across cycles).
+  void ResetOnDemand(const InformationMap& map, const Eigen::Vector3d& center, double radius);
 
+  // No occupied voxel (Gather), or none fetched so far (OnDemand).
   bool empty() const { return centers_.empty(); }
   std::size_t num_voxels() const { return centers_.size(); }
 
-  // Σ of I = I^D·I^F(camera) (Eq. 9) over the gathered voxels within `radius` of p.
+  // Σ of I = I^D·I^F(camera) (Eq. 9) over the local voxels within `radius` of p.
   double NeighborhoodInformation(const Eigen::Vector3d& camera, const Eigen::Vector3d& p,
                                  double radius) const;
-  // Highest gathered voxel centre z within horizontal distance `radius` of (x, y).
+  // Highest occupied voxel centre z within horizontal distance `radius` of (x, y).
   std::optional<double> SurfaceHeight(double x, double y, double radius) const;
-  // I^D·I^F(camera) of every gathered voxel: f(center, weighted information).
+  // I^D·I^F(camera) of every local voxel: f(center, weighted information). OnDemand: only the
+  // voxels fetched so far.
   void ForEachWeighted(const Eigen::Vector3d& camera,
                        const std::function<void(const Eigen::Vector3d&, double)>& f) const;
 
  private:
-  void SetCamera(const Eigen::Vector3d& camera) const;
-  int CellIndex(int x, int y, int z) const { return (z * dims_[1] + y) * dims_[0] + x; }
+  static constexpr int kUnknown = -2;  // cell / column not fetched yet (OnDemand)
+  static constexpr int kEmpty = -1;
 
+  void MakeBox(const InformationMap& map, const Eigen::Vector3d& center, double radius,
+               int initial_state);
+  int CellIndex(int x, int y, int z) const { return (z * dims_[1] + y) * dims_[0] + x; }
+  int Cell(int x, int y, int z) const;  // voxel index, kEmpty
+  std::optional<double> ColumnTop(int x, int y) const;
+  double Weight(int voxel, const Eigen::Vector3d& camera) const;
+
+  const InformationMap* map_ = nullptr;  // OnDemand only
   FisherOptions fisher_;
   double resolution_ = 0.0;
+  int key_origin_[3] = {0, 0, 0};                     // map key of local cell (0, 0, 0)
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  // centre of local cell (0, 0, 0)
   int dims_[3] = {0, 0, 0};
-  std::vector<int> cells_;       // dense grid: voxel index or -1
-  std::vector<int> column_top_;  // per (x, y): highest occupied local z index or -1
-  std::vector<Eigen::Vector3d> centers_;
-  std::vector<double> distribution_;  // I^D
-  mutable std::vector<double> weighted_;
+  mutable std::vector<int> cells_;          // voxel index, kEmpty or kUnknown
+  mutable std::vector<double> column_top_;  // top voxel-centre z; NaN: none; kUnknown
+  mutable std::vector<char> column_known_;
+  mutable std::vector<Eigen::Vector3d> centers_;
+  mutable std::vector<double> distribution_;  // I^D
+  mutable std::vector<double> weighted_;      // cached I for camera_
+  mutable std::vector<std::uint32_t> weight_stamp_;
+  mutable std::uint32_t stamp_ = 0;
   mutable Eigen::Vector3d camera_ =
       Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
