@@ -180,12 +180,20 @@ double LocalInformation::NeighborhoodInformation(const Eigen::Vector3d& camera,
     hi[a] = std::min(dims_[a] - 1, FloorCell((p[a] + radius - origin_[a]) / resolution_, dims_[a]));
     if (lo[a] > hi[a]) return 0.0;
   }
+  // Visit only the cells of the ball: per column, the z range where dz² ≤ r² − dx² − dy².
   double sum = 0.0;
-  for (int z = lo[2]; z <= hi[2]; ++z) {
-    for (int y = lo[1]; y <= hi[1]; ++y) {
-      for (int x = lo[0]; x <= hi[0]; ++x) {
+  for (int y = lo[1]; y <= hi[1]; ++y) {
+    const double dy = origin_.y() + y * resolution_ - p.y();
+    for (int x = lo[0]; x <= hi[0]; ++x) {
+      const double dx = origin_.x() + x * resolution_ - p.x();
+      const double rest = r2 - dx * dx - dy * dy;
+      if (rest < 0.0) continue;
+      const double dz = std::sqrt(rest);
+      const int z0 = std::max(lo[2], CeilCell((p.z() - dz - origin_.z()) / resolution_, dims_[2]));
+      const int z1 = std::min(hi[2], FloorCell((p.z() + dz - origin_.z()) / resolution_, dims_[2]));
+      for (int z = z0; z <= z1; ++z) {
         const Eigen::Vector3d c = origin_ + resolution_ * Eigen::Vector3d(x, y, z);
-        if ((c - p).squaredNorm() > r2) continue;
+        if ((c - p).squaredNorm() > r2) continue;  // exact test (the slack above is 1e-9)
         const int i = Cell(x, y, z);
         if (i >= 0) sum += Weight(i, camera);
       }

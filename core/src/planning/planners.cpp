@@ -376,8 +376,14 @@ class IglovPlanner final : public Planner {
     // Continuous model and single-step best point of every step.
     std::vector<std::shared_ptr<const StepGainModel>> models;
     std::vector<HorizonStart> starts;
+    // Every circle of every step has the same angles: one factorisation for all fits.
+    auto fitter = PolynomialFitter::Create(grids[0].angles, o_.polynomial);
+    if (!fitter.ok()) {
+      PlanResult r = BestSampleFallback(grids[0], fitter.status().message());
+      return Remember(in, start, std::move(r));
+    }
     for (size_t t = 0; t < steps.size(); ++t) {
-      auto model = BuildStepModel(steps[t], grids[t]);
+      auto model = BuildStepModel(steps[t], grids[t], *fitter);
       if (!model.ok()) {
         PlanResult r = BestSampleFallback(
             grids[0], "step " + std::to_string(t + 1) + ": " + model.status().message());
@@ -428,7 +434,8 @@ class IglovPlanner final : public Planner {
  private:
   using ModelAndStart = std::pair<std::shared_ptr<const StepGainModel>, HorizonStart>;
 
-  StatusOr<ModelAndStart> BuildStepModel(const Step& s, const SampleGrid& grid) const {
+  StatusOr<ModelAndStart> BuildStepModel(const Step& s, const SampleGrid& grid,
+                                         const PolynomialFitter& fitter) const {
     auto model = std::make_shared<StepGainModel>();
     model->camera = s.camera;
     model->base_pose = s.base;
@@ -446,7 +453,7 @@ class IglovPlanner final : public Planner {
     for (int i = 0; i < grid.num_circles; ++i) {
       const auto first = grid.gains.begin() + grid.Index(i, 0);
       std::span<const double> g(&*first, static_cast<size_t>(P));
-      auto f = Polynomial1d::Fit(grid.angles, g, o_.polynomial);
+      auto f = fitter.Fit(g);
       if (!f.ok()) return f.status();
       const int j = static_cast<int>(std::max_element(g.begin(), g.end()) - g.begin());
       const BestPoint b = MaximizeOnInterval(*f, model->min_angle, model->max_angle,

@@ -66,15 +66,22 @@ Polynomial1d::Polynomial1d(std::vector<double> coefficients, double center, doub
   if (coefficients_.empty()) coefficients_.push_back(0.0);
 }
 
-StatusOr<Polynomial1d> Polynomial1d::Fit(std::span<const double> theta,
-                                         std::span<const double> values,
-                                         const PolynomialFitOptions& options) {
+struct PolynomialFitter::Factorization {
+  PolynomialFitMethod method = PolynomialFitMethod::kScaledQr;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+  Eigen::MatrixXd vandermonde_transpose;  // normal equations: Θᵀ
+};
+
+PolynomialFitter::PolynomialFitter() = default;
+PolynomialFitter::PolynomialFitter(PolynomialFitter&&) noexcept = default;
+PolynomialFitter& PolynomialFitter::operator=(PolynomialFitter&&) noexcept = default;
+PolynomialFitter::~PolynomialFitter() = default;
+
+StatusOr<PolynomialFitter> PolynomialFitter::Create(std::span<const double> theta,
+                                                    const PolynomialFitOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) return Status::InvalidArgument(error);
-  if (theta.size() != values.size()) {
-    return Status::InvalidArgument("polynomial fit: " + std::to_string(theta.size()) +
-                                   " abscissae but " + std::to_string(values.size()) + " values");
-  }
   const int n = options.degree;
   const auto m = static_cast<Eigen::Index>(theta.size());
   if (m < n + 1) {
@@ -83,55 +90,81 @@ StatusOr<Polynomial1d> Polynomial1d::Fit(std::span<const double> theta,
                                    std::to_string(m) + ")");
   }
   for (Eigen::Index j = 0; j < m; ++j) {
-    if (!std::isfinite(theta[static_cast<size_t>(j)]) ||
-        !std::isfinite(values[static_cast<size_t>(j)])) {
-      return Status::InvalidArgument("polynomial fit: non-finite sample " + std::to_string(j));
+    if (!std::isfinite(theta[static_cast<size_t>(j)])) {
+      return Status::InvalidArgument("polynomial fit: non-finite abscissa " + std::to_string(j));
     }
   }
+  PolynomialFitter fitter;
+  fitter.f_ = std::make_unique<Factorization>();
+  fitter.f_->method = options.method;
+  fitter.num_samples_ = theta.size();
   const auto [lo_it, hi_it] = std::minmax_element(theta.begin(), theta.end());
-  double center = 0.0;
-  double scale = 1.0;
   if (options.method == PolynomialFitMethod::kScaledQr) {
-    center = 0.5 * (*lo_it + *hi_it);
-    scale = 0.5 * (*hi_it - *lo_it);
-    if (!(scale > 0.0)) {
+    fitter.center_ = 0.5 * (*lo_it + *hi_it);
+    fitter.scale_ = 0.5 * (*hi_it - *lo_it);
+    if (!(fitter.scale_ > 0.0)) {
       if (n > 0) return Status::InvalidArgument("polynomial fit: all abscissae are equal");
-      scale = 1.0;
+      fitter.scale_ = 1.0;
     }
   }
   Eigen::MatrixXd vandermonde(m, n + 1);
-  Eigen::VectorXd rhs(m);
   for (Eigen::Index j = 0; j < m; ++j) {
-    const double u = (theta[static_cast<size_t>(j)] - center) / scale;
+    const double u = (theta[static_cast<size_t>(j)] - fitter.center_) / fitter.scale_;
     double power = 1.0;
     for (int k = 0; k <= n; ++k) {
       vandermonde(j, k) = power;
       power *= u;
     }
-    rhs(j) = values[static_cast<size_t>(j)];
   }
-  Eigen::VectorXd coeffs;
   if (options.method == PolynomialFitMethod::kScaledQr) {
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(vandermonde);
-    if (qr.rank() < n + 1) {
+    fitter.f_->qr.compute(vandermonde);
+    if (fitter.f_->qr.rank() < n + 1) {
       return Status::NumericalFailure("polynomial fit: Vandermonde matrix has rank " +
-                                      std::to_string(qr.rank()) + " < " + std::to_string(n + 1) +
-                                      " (too few distinct angles)");
+                                      std::to_string(fitter.f_->qr.rank()) + " < " +
+                                      std::to_string(n + 1) + " (too few distinct angles)");
     }
-    coeffs = qr.solve(rhs);
   } else {
-    const Eigen::MatrixXd normal = vandermonde.transpose() * vandermonde;
-    Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
-    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
+    fitter.f_->vandermonde_transpose = vandermonde.transpose();
+    fitter.f_->ldlt.compute(fitter.f_->vandermonde_transpose * vandermonde);
+    if (fitter.f_->ldlt.info() != Eigen::Success || !fitter.f_->ldlt.isPositive()) {
       return Status::NumericalFailure("polynomial fit: normal equations are not positive definite");
     }
-    coeffs = ldlt.solve(vandermonde.transpose() * rhs);
   }
-  if (!coeffs.allFinite()) {
+  return fitter;
+}
+
+StatusOr<Polynomial1d> PolynomialFitter::Fit(std::span<const double> values) const {
+  if (values.size() != num_samples_) {
+    return Status::InvalidArgument("polynomial fit: " + std::to_string(num_samples_) +
+                                   " abscissae but " + std::to_string(values.size()) + " values");
+  }
+  Eigen::VectorXd rhs(static_cast<Eigen::Index>(values.size()));
+  for (size_t j = 0; j < values.size(); ++j) {
+    if (!std::isfinite(values[j])) {
+      return Status::InvalidArgument("polynomial fit: non-finite sample " + std::to_string(j));
+    }
+    rhs(static_cast<Eigen::Index>(j)) = values[j];
+  }
+  const Eigen::VectorXd coeffs =
+      f_->method == PolynomialFitMethod::kScaledQr
+          ? Eigen::VectorXd(f_->qr.solve(rhs))
+          : Eigen::VectorXd(f_->ldlt.solve(f_->vandermonde_transpose * rhs));
+  if (!coeffs.allFinite())
     return Status::NumericalFailure("polynomial fit: non-finite coefficients");
+  return Polynomial1d(std::vector<double>(coeffs.data(), coeffs.data() + coeffs.size()), center_,
+                      scale_);
+}
+
+StatusOr<Polynomial1d> Polynomial1d::Fit(std::span<const double> theta,
+                                         std::span<const double> values,
+                                         const PolynomialFitOptions& options) {
+  if (theta.size() != values.size()) {
+    return Status::InvalidArgument("polynomial fit: " + std::to_string(theta.size()) +
+                                   " abscissae but " + std::to_string(values.size()) + " values");
   }
-  return Polynomial1d(std::vector<double>(coeffs.data(), coeffs.data() + coeffs.size()), center,
-                      scale);
+  auto fitter = PolynomialFitter::Create(theta, options);
+  if (!fitter.ok()) return fitter.status();
+  return fitter->Fit(values);
 }
 
 double Polynomial1d::ValueAndDerivative(double theta, double* derivative) const {

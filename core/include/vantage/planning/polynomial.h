@@ -23,6 +23,7 @@
 //   if (!f.ok()) return f.status();
 //   vantage::BestPoint b = vantage::MaximizeOnInterval(*f, -M_PI, M_PI, best_sample_theta, {});
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -65,6 +66,28 @@ class Polynomial1d {
   std::vector<double> coefficients_;
   double center_;
   double scale_;
+};
+
+// Least-squares fitter for a FIXED set of abscissae (every circle of every horizon step shares
+// the angles θ_j): the QR (or normal-equation) factorisation is computed once and each Fit()
+// is a solve. Polynomial1d::Fit(theta, values) == Create(theta)->Fit(values).
+class PolynomialFitter {
+ public:
+  static StatusOr<PolynomialFitter> Create(std::span<const double> theta,
+                                           const PolynomialFitOptions& options);
+  StatusOr<Polynomial1d> Fit(std::span<const double> values) const;
+  std::size_t num_samples() const { return num_samples_; }
+
+  PolynomialFitter(PolynomialFitter&&) noexcept;
+  PolynomialFitter& operator=(PolynomialFitter&&) noexcept;
+  ~PolynomialFitter();
+
+ private:
+  struct Factorization;
+  PolynomialFitter();
+  std::unique_ptr<Factorization> f_;
+  std::size_t num_samples_ = 0;
+  double center_ = 0.0, scale_ = 1.0;
 };
 
 enum class BestPointMethod { kGradientAscent, kExactRoots };
