@@ -2,9 +2,11 @@
 # a flat grass plane and a preplanned baseline loop around them. The study runs the baseline
 # offset by Delta in {0.6, 0.3, 0, -0.3, -0.6} m; positive towards the grass (outwards: the
 # loop runs counter-clockwise, so the pools are on its left and the grass on its right).
-# Geometry is our reading of the figure (not given numerically): pools of radius 4.5 m whose
-# edges lie 2 m (long sides) / 2.5 m (ends) inside the path; a 73.6 m loop whose first turn
-# comes after ~21 m (the paper's first turn is near 23 m). Keys: docs/simulation.md.
+# Geometry is our reading of the figure (not given numerically): two 11 m x 11 m pools, 1 m
+# apart, whose edges lie 1 m (long sides) / 1.5 m (ends) inside the path, so the pools fill a
+# large part of a forward camera's left half and more so for negative offsets; a 73.6 m loop
+# whose first turn comes after ~21 m (the paper's first turn is near 23 m).
+# Keys: docs/simulation.md.
 world:
   name: sim1
   seed: 1
@@ -15,8 +17,10 @@ world:
     textureless: {density: 0.3, texture: [0.05, 0.3]}
   terrain: {type: flat}
   regions:
-    - {name: pool_west, surface: water, priority: 1, disc: {center: [-6, 0], radius: 4.5}}
-    - {name: pool_east, surface: water, priority: 1, disc: {center: [6, 0], radius: 4.5}}
+    - {name: pool_west, surface: water, priority: 1,
+       polygon: [[-11.5, -5.5], [-0.5, -5.5], [-0.5, 5.5], [-11.5, 5.5]]}
+    - {name: pool_east, surface: water, priority: 1,
+       polygon: [[0.5, -5.5], [11.5, -5.5], [11.5, 5.5], [0.5, 5.5]]}
 trajectory:
   closed: true
   positive_offset_side: right

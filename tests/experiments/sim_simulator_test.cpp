@@ -111,6 +111,43 @@ TEST(SimSimulator, StabilisationReducesCameraPitchSwingOnRoughTerrain) {
   EXPECT_LT(on, 0.25 * off);
 }
 
+// Mean features per frame over the first `frames` frames with a fixed gimbal command.
+double MeanFeatures(const Scenario& sc, const Polyline& path, double yaw, int frames) {
+  SimulatorOptions o;
+  o.initial_yaw = yaw;
+  StatusOr<Simulator> sim = Simulator::Create(&sc.world, path, o);
+  EXPECT_TRUE(sim.ok());
+  double total = 0.0;
+  int n = 0;
+  for (; n < frames && !sim->Done(); ++n)
+    total += static_cast<double>(sim->NextFrame()->observation.frame.features.size());
+  return total / n;
+}
+
+// The worlds reproduce the paper's premises: in Sim1 a forward camera on the inward offset
+// (Δ = -0.6, towards the pools) sees fewer features than on the outward one (Δ = +0.6); in the
+// mapping evaluation a camera turned left (grass) sees far more than one turned right
+// (textureless ground).
+TEST(SimSimulator, PaperWorldsHaveTheirFeatureAsymmetry) {
+  const Scenario s1 = Load("sim1.yaml");
+  StatusOr<Polyline> inner = s1.config.TrajectoryWithOffset(-0.6);
+  StatusOr<Polyline> outer = s1.config.TrajectoryWithOffset(0.6);
+  ASSERT_TRUE(inner.ok() && outer.ok());
+  const double near_pools = MeanFeatures(s1, *inner, 0.0, 150);
+  const double near_grass = MeanFeatures(s1, *outer, 0.0, 150);
+  RecordProperty("sim1_features_inner", std::to_string(near_pools));
+  RecordProperty("sim1_features_outer", std::to_string(near_grass));
+  EXPECT_LT(near_pools, 0.9 * near_grass) << near_pools << " vs " << near_grass;
+
+  const Scenario me = Load("mapping_eval.yaml");
+  const double left = MeanFeatures(me, me.config.baseline, 0.6, 60);
+  const double right = MeanFeatures(me, me.config.baseline, -0.6, 60);
+  RecordProperty("mapping_features_left", std::to_string(left));
+  RecordProperty("mapping_features_right", std::to_string(right));
+  EXPECT_GT(left, 5.0 * right) << left << " vs " << right;
+  EXPECT_LT(right, 30.0);  // below a typical tracking threshold
+}
+
 TEST(SimSimulator, RejectsPathsOutsideTheWorld) {
   const Scenario sc = Load("mapping_eval.yaml");
   StatusOr<Polyline> far = Polyline::Create({{0, 0}, {40, 0}}, false);
