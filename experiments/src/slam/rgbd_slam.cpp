@@ -120,9 +120,9 @@ struct RgbdSlam::Impl {
     std::string error;
     if (!options.IsValid(&error)) {
       options_status = Status::InvalidArgument(error);
-    } else if (!(k.fx > 0.0 && k.fy > 0.0 && std::isfinite(k.cx) && std::isfinite(k.cy) &&
-                 k.width > 0 && k.height > 0 && k.min_range > 0.0 && k.max_range > k.min_range &&
-                 std::isfinite(k.max_range))) {
+    } else if (!(k.fx > 0.0 && k.fy > 0.0 && std::isfinite(k.fx) && std::isfinite(k.fy) &&
+                 std::isfinite(k.cx) && std::isfinite(k.cy) && k.width > 0 && k.height > 0 &&
+                 k.min_range > 0.0 && k.max_range > k.min_range && std::isfinite(k.max_range))) {
       options_status = Status::InvalidArgument(
           "CameraIntrinsics: need fx, fy > 0, finite cx, cy, width, height > 0 and "
           "0 < min_range < max_range < inf");
