@@ -57,6 +57,7 @@ void BM_ProcessFrame(benchmark::State& state) {
     options.keyframe_max_interval = 1 << 30;
   } else if (state.range(1) == 1) {
     options.keyframe_max_interval = 1;
+    options.keyframe_min_interval = 1;
   }
   // Without keyframes the map is only the first frame's: restart before the camera leaves it.
   constexpr std::size_t kTrackingOnlyFrames = 15;
@@ -71,9 +72,13 @@ void BM_ProcessFrame(benchmark::State& state) {
     if (next == sequence_end) {
       state.PauseTiming();
       slam = std::make_unique<RgbdSlam>(options, CameraIntrinsics{});
-      if (!slam->ProcessFrame(run.frames[0]).ok()) state.SkipWithError("init failed");
+      const bool initialised = slam->ProcessFrame(run.frames[0]).ok();
       next = 1;
       state.ResumeTiming();
+      if (!initialised) {
+        state.SkipWithError("initialisation failed");
+        break;
+      }
     }
     StatusOr<TrackResult> r = slam->ProcessFrame(run.frames[next++]);
     if (!r.ok() || r->status != TrackStatus::kOk) {

@@ -295,6 +295,7 @@ TEST(RgbdSlam, KeyframesFollowTheTranslationAndIntervalCriteria) {
   options.keyframe_max_rotation = 1e9;
   options.keyframe_max_translation = 0.2;
   options.keyframe_max_interval = 4;
+  options.keyframe_min_interval = 2;
   for (const double speed_scale : {1.0, 0.1}) {  // 0.1: the interval decides
     SyntheticRun scaled = run;
     SlamOptions o = options;
@@ -310,7 +311,9 @@ TEST(RgbdSlam, KeyframesFollowTheTranslationAndIntervalCriteria) {
       const double moved =
           (out.results[i].pose.translation() - out.results[last_kf].pose.translation()).norm();
       const int since = static_cast<int>(i) - last_kf;
-      const bool expected = moved > o.keyframe_max_translation || since >= o.keyframe_max_interval;
+      const bool expected =
+          since >= o.keyframe_min_interval &&
+          (moved > o.keyframe_max_translation || since >= o.keyframe_max_interval);
       EXPECT_EQ(out.results[i].is_keyframe, expected) << "frame " << i << " moved " << moved;
       if (out.results[i].is_keyframe) last_kf = static_cast<int>(i);
     }
@@ -407,6 +410,8 @@ TEST(RgbdSlam, InvalidOptionsNameTheField) {
       {"keyframe_max_translation", [](SlamOptions& o) { o.keyframe_max_translation = 0.0; }},
       {"keyframe_max_rotation", [](SlamOptions& o) { o.keyframe_max_rotation = INFINITY; }},
       {"keyframe_max_interval", [](SlamOptions& o) { o.keyframe_max_interval = 0; }},
+      {"keyframe_min_interval", [](SlamOptions& o) { o.keyframe_min_interval = 0; }},
+      {"keyframe_min_interval", [](SlamOptions& o) { o.keyframe_min_interval = 31; }},
       {"ba_window_size", [](SlamOptions& o) { o.ba_window_size = 1; }},
       {"ba_max_fixed_keyframes", [](SlamOptions& o) { o.ba_max_fixed_keyframes = -1; }},
       {"ba_max_iterations", [](SlamOptions& o) { o.ba_max_iterations = 0; }},

@@ -99,6 +99,9 @@ struct TrackingOutcome {
   std::vector<char> inlier;
 };
 
+// Observations a map point needs to take part in local BA (see LocalBundleAdjustment).
+constexpr std::size_t kMinBaObservations = 2;
+
 ceres::Solver::Options TrackingSolverOptions(int iterations) {
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
@@ -375,6 +378,8 @@ struct RgbdSlam::Impl {
     const int last_kf = static_cast<int>(keyframes.size()) - 1;
     const Keyframe& kf = keyframes[last_kf];
     if (num_inliers < options.keyframe_min_inliers) return true;
+    const int frames_since = static_cast<int>(records.size()) - last_keyframe_record;
+    if (frames_since < options.keyframe_min_interval) return false;
     int tracked_of_last_kf = 0;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       if (!inlier[i]) continue;
@@ -388,7 +393,6 @@ struct RgbdSlam::Impl {
     if ((kf_pose.translation() - pose.translation()).norm() > options.keyframe_max_translation)
       return true;
     if (RotationAngle(kf_pose, pose) > options.keyframe_max_rotation) return true;
-    const int frames_since = static_cast<int>(records.size()) - last_keyframe_record;
     return frames_since >= options.keyframe_max_interval;
   }
 
@@ -413,6 +417,11 @@ struct RgbdSlam::Impl {
     }
     std::sort(local_points.begin(), local_points.end());
     local_points.erase(std::unique(local_points.begin(), local_points.end()), local_points.end());
+    // A point with a single observation is fitted exactly by its own residual and
+    // carries no information about any pose: leaving it out changes nothing but the cost.
+    std::erase_if(local_points, [&](MapPointId id) {
+      return points.at(id).observers.size() < kMinBaObservations;
+    });
     std::unordered_map<MapPointId, int> slot_of;  // lookup only
     std::vector<Eigen::Vector3d> positions(local_points.size());
     std::vector<int> fixed_candidates;

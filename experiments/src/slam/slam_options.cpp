@@ -54,6 +54,11 @@ bool SlamOptions::IsValid(std::string* error) const {
          positive(keyframe_max_translation, "keyframe_max_translation") &&
          positive(keyframe_max_rotation, "keyframe_max_rotation") &&
          at_least(keyframe_max_interval, 1, "keyframe_max_interval") &&
+         at_least(keyframe_min_interval, 1, "keyframe_min_interval") &&
+         (keyframe_min_interval <= keyframe_max_interval
+              ? true
+              : Fail(error, "keyframe_min_interval", "<= keyframe_max_interval",
+                     keyframe_min_interval)) &&
          at_least(ba_window_size, 2, "ba_window_size") &&
          at_least(ba_max_fixed_keyframes, 0, "ba_max_fixed_keyframes") &&
          at_least(ba_max_iterations, 1, "ba_max_iterations") &&

@@ -25,10 +25,11 @@
 //     `tracking_rounds` rounds: after each round every match is χ²-tested at the new pose
 //     and only inliers enter the next round. If fewer than `min_inliers` survive, tracking
 //     is retried from the last pose (zero motion); if that fails too the estimator is LOST.
-//  3. Keyframes (any of): inliers < `keyframe_min_inliers`; inliers among the points the
-//     last keyframe observes < `keyframe_tracked_ratio` × that keyframe's observations;
-//     translation > `keyframe_max_translation`; rotation > `keyframe_max_rotation`; more
-//     than `keyframe_max_interval` frames since the last keyframe. A keyframe records its
+//  3. Keyframes: inliers < `keyframe_min_inliers`; or, at least `keyframe_min_interval`
+//     frames after the last keyframe, any of: inliers among the points the last keyframe
+//     observes < `keyframe_tracked_ratio` × that keyframe's observations; translation >
+//     `keyframe_max_translation`; rotation > `keyframe_max_rotation`; at least
+//     `keyframe_max_interval` frames since the last keyframe. A keyframe records its
 //     inlier observations and creates a map point for every feature with a valid depth
 //     whose match_id has no point yet, at T_wc·π⁻¹(u, d) with the ESTIMATED pose.
 //  4. Local bundle adjustment at each keyframe: the last `ba_window_size` keyframes and all
@@ -106,10 +107,15 @@ struct SlamOptions {
   double keyframe_max_translation = 0.25;  // [m] since the last keyframe
   double keyframe_max_rotation = 0.26;     // [rad] (≈15°) since the last keyframe
   int keyframe_max_interval = 30;          // [frames] (ORB-SLAM2: fps)
+  // [frames] the ratio, translation, rotation and interval triggers wait this long after a
+  // keyframe (the min-inliers trigger does not). It stands in for ORB-SLAM2's busy local
+  // mapper, and keeps a frame-capped feature set whose subset changes every frame (more
+  // landmarks visible than max features) from making every frame a keyframe.
+  int keyframe_min_interval = 3;
 
   // --- Local bundle adjustment ---
   int ba_window_size = 5;          // keyframes optimised (including the new one), >= 2
-  int ba_max_fixed_keyframes = 3;  // older keyframes contributing fixed-pose residuals
+  int ba_max_fixed_keyframes = 2;  // older keyframes contributing fixed-pose residuals
   int ba_max_iterations = 5;       // LM iterations (ORB-SLAM2 local BA: 5 + 10)
 
   // --- Map maintenance ---
