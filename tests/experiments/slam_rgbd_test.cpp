@@ -286,24 +286,18 @@ TEST(RgbdSlam, BundleAdjustmentImprovesTheMap) {
 }
 
 TEST(RgbdSlam, KeyframesFollowTheTranslationAndIntervalCriteria) {
-  const SyntheticRun run =
-      RenderRun(UniformWorld(kRichDensity, 21), CameraIntrinsics{},
-                ForwardDrive(60, kStep, kHeight, kPitch), RenderNoise{}, kFramePeriod, 22);
-  SlamOptions options;
-  options.keyframe_min_inliers = 0;  // only translation and interval can trigger
-  options.keyframe_tracked_ratio = 0.0;
-  options.keyframe_max_rotation = 1e9;
-  options.keyframe_max_translation = 0.2;
-  options.keyframe_max_interval = 4;
-  options.keyframe_min_interval = 2;
-  for (const double speed_scale : {1.0, 0.1}) {  // 0.1: the interval decides
-    SyntheticRun scaled = run;
-    SlamOptions o = options;
-    if (speed_scale != 1.0) {
-      scaled = RenderRun(UniformWorld(kRichDensity, 21), CameraIntrinsics{},
-                         ForwardDrive(60, kStep * speed_scale, kHeight, kPitch), RenderNoise{},
-                         kFramePeriod, 22);
-    }
+  const auto landmarks = UniformWorld(kRichDensity, 21);
+  SlamOptions o;
+  o.keyframe_min_inliers = 0;  // only translation and the intervals can trigger
+  o.keyframe_tracked_ratio = 0.0;
+  o.keyframe_max_rotation = 1e9;
+  o.keyframe_max_translation = 0.05;  // < one 1 m/s step: min_interval must hold it back
+  o.keyframe_max_interval = 4;
+  o.keyframe_min_interval = 2;
+  for (const double speed_scale : {1.0, 0.1}) {  // 0.1: the max interval decides
+    const SyntheticRun scaled = RenderRun(landmarks, CameraIntrinsics{},
+                                          ForwardDrive(60, kStep * speed_scale, kHeight, kPitch),
+                                          RenderNoise{}, kFramePeriod, 22);
     const RunOutput out = RunSlam(scaled, o);
     ASSERT_EQ(CountOk(out), 60);
     int last_kf = 0;
