@@ -286,23 +286,18 @@ TEST(RgbdSlam, BundleAdjustmentImprovesTheMap) {
 }
 
 TEST(RgbdSlam, KeyframesFollowTheTranslationAndIntervalCriteria) {
-  const SyntheticRun run =
-      RenderRun(UniformWorld(kRichDensity, 21), CameraIntrinsics{},
-                ForwardDrive(60, kStep, kHeight, kPitch), RenderNoise{}, kFramePeriod, 22);
-  SlamOptions options;
-  options.keyframe_min_inliers = 0;  // only translation and interval can trigger
-  options.keyframe_tracked_ratio = 0.0;
-  options.keyframe_max_rotation = 1e9;
-  options.keyframe_max_translation = 0.2;
-  options.keyframe_max_interval = 4;
-  for (const double speed_scale : {1.0, 0.1}) {  // 0.1: the interval decides
-    SyntheticRun scaled = run;
-    SlamOptions o = options;
-    if (speed_scale != 1.0) {
-      scaled = RenderRun(UniformWorld(kRichDensity, 21), CameraIntrinsics{},
-                         ForwardDrive(60, kStep * speed_scale, kHeight, kPitch), RenderNoise{},
-                         kFramePeriod, 22);
-    }
+  const auto landmarks = UniformWorld(kRichDensity, 21);
+  SlamOptions o;
+  o.keyframe_min_inliers = 0;  // only translation and the intervals can trigger
+  o.keyframe_tracked_ratio = 0.0;
+  o.keyframe_max_rotation = 1e9;
+  o.keyframe_max_translation = 0.05;  // < one 1 m/s step: min_interval must hold it back
+  o.keyframe_max_interval = 4;
+  o.keyframe_min_interval = 2;
+  for (const double speed_scale : {1.0, 0.1}) {  // 0.1: the max interval decides
+    const SyntheticRun scaled = RenderRun(landmarks, CameraIntrinsics{},
+                                          ForwardDrive(60, kStep * speed_scale, kHeight, kPitch),
+                                          RenderNoise{}, kFramePeriod, 22);
     const RunOutput out = RunSlam(scaled, o);
     ASSERT_EQ(CountOk(out), 60);
     int last_kf = 0;
@@ -310,7 +305,9 @@ TEST(RgbdSlam, KeyframesFollowTheTranslationAndIntervalCriteria) {
       const double moved =
           (out.results[i].pose.translation() - out.results[last_kf].pose.translation()).norm();
       const int since = static_cast<int>(i) - last_kf;
-      const bool expected = moved > o.keyframe_max_translation || since >= o.keyframe_max_interval;
+      const bool expected =
+          since >= o.keyframe_min_interval &&
+          (moved > o.keyframe_max_translation || since >= o.keyframe_max_interval);
       EXPECT_EQ(out.results[i].is_keyframe, expected) << "frame " << i << " moved " << moved;
       if (out.results[i].is_keyframe) last_kf = static_cast<int>(i);
     }
@@ -407,6 +404,8 @@ TEST(RgbdSlam, InvalidOptionsNameTheField) {
       {"keyframe_max_translation", [](SlamOptions& o) { o.keyframe_max_translation = 0.0; }},
       {"keyframe_max_rotation", [](SlamOptions& o) { o.keyframe_max_rotation = INFINITY; }},
       {"keyframe_max_interval", [](SlamOptions& o) { o.keyframe_max_interval = 0; }},
+      {"keyframe_min_interval", [](SlamOptions& o) { o.keyframe_min_interval = 0; }},
+      {"keyframe_min_interval", [](SlamOptions& o) { o.keyframe_min_interval = 31; }},
       {"ba_window_size", [](SlamOptions& o) { o.ba_window_size = 1; }},
       {"ba_max_fixed_keyframes", [](SlamOptions& o) { o.ba_max_fixed_keyframes = -1; }},
       {"ba_max_iterations", [](SlamOptions& o) { o.ba_max_iterations = 0; }},
