@@ -27,7 +27,8 @@ camera:
   pixel_noise_variance: 0.25  # δp² [px²] (Sec. V-B)
   depth_noise_coefficient: 1.425e-3  # σ_z = c·z² [1/m] (Sec. V-B: 1.425e-6 z², mm)
   wrong_association_fraction: 0.01   # fraction of features matched to a wrong landmark
-  exposure_time: 0.010        # [s], sets motion blur (docs/simulation.md)
+  exposure_time: 0.005        # [s], sets motion blur (docs/simulation.md)
+  detection_repeatability: 0.8  # correlation of a landmark's detection across frames
 
 gimbal:
   stabilize_pitch: true       # pitch held against base swing (Sec. IV-D, last paragraph)

@@ -185,6 +185,7 @@ StatusOr<Settings> ReadSettings(const Config& c, std::uint64_t seed) {
   s.sim.observer.depth_noise_coefficient = r.Real("camera.depth_noise_coefficient", 0.0, 1.0);
   s.sim.observer.wrong_association_fraction = r.Real("camera.wrong_association_fraction", 0.0, 0.5);
   s.sim.observer.exposure_time = r.Real("camera.exposure_time", 0.0, 0.2);
+  s.sim.observer.detection_repeatability = r.Real("camera.detection_repeatability", 0.0, 1.0);
   s.sim.gimbal.stabilize_pitch = r.Bool("gimbal.stabilize_pitch");
   s.sim.gimbal.yaw.max_rate = s.sim.gimbal.pitch.max_rate = r.Real("gimbal.max_rate", 0.01, 100.0);
   s.sim.gimbal.yaw.max_accel = s.sim.gimbal.pitch.max_accel = r.Real("gimbal.max_accel", 0.01, 1000.0);

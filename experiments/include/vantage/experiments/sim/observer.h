@@ -48,7 +48,7 @@ namespace vantage::sim {
 
 struct ObserverOptions {
   CameraIntrinsics intrinsics;   // Table I: 640x480, 69°x42°, 10 m
-  double exposure_time = 0.010;  // [s], a daylight outdoor exposure
+  double exposure_time = 0.005;  // [s], a sunlit outdoor exposure (docs/simulation.md)
   // Detection model (see above). distance_half: probability halves at 10 m (an ORB pyramid of
   // 8 levels x 1.2 covers a ~4x scale range). exponent 0.25: mild, grass and bark are 3-D
   // textures that stay detectable at grazing angles, though ORB is not affine-invariant.
