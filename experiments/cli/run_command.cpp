@@ -54,7 +54,7 @@ Status PrepareOutDir(const std::string& dir) {
 }
 
 int Execute(const Config& base, std::vector<RunSpec> runs, int jobs, const std::string& out,
-            bool print_table) {
+            bool print_table, const std::vector<std::string>& planner_order = {}) {
   // The base config's hash is part of every run id: changing the config never reuses
   // records of another config from the same folder.
   const std::string hash = base.Hash();
@@ -114,6 +114,7 @@ int Execute(const Config& base, std::vector<RunSpec> runs, int jobs, const std::
     t.metrics = {"ape_mean", "ape_rmse"};
     t.metric_labels = {"APE mean (m)", "APE RMSE (m)"};
     t.transpose = true;
+    t.group_order = planner_order;
     std::cout << RenderTable(mine, t);
     for (const RunRecord& r : mine) {
       if (r.outcome == RunOutcome::kError) {
@@ -186,7 +187,7 @@ void RegisterRunCommand(CLI::App& app, ExitCode& exit_code) {
     grid.axes["planner.name"] = planners;
     grid.seeds.clear();
     for (int s = 0; s < seeds; ++s) grid.seeds.push_back(static_cast<std::uint64_t>(s));
-    exit_code.value = Execute(*config, ExpandGrid(grid), args->jobs, args->out, true);
+    exit_code.value = Execute(*config, ExpandGrid(grid), args->jobs, args->out, true, planners);
   });
 }
 

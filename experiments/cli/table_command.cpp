@@ -78,6 +78,7 @@ void RegisterTableCommand(CLI::App& app, ExitCode& exit_code) {
     TableOptions t;
     t.format = *format;
     t.precision = args->precision;
+    t.group_order = {"pas", "usv", "mst", "rsdt", "iglov"};  // the paper's column order
     bool found = false;
     for (const Layout& l : Layouts()) {
       if (args->layout == l.name) {

@@ -1,5 +1,6 @@
 #include "vantage/experiments/table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -117,6 +118,13 @@ std::string RenderTable(const std::vector<RunRecord>& records, const TableOption
     if (!groups.count(name)) group_names.push_back(name);
     groups[name].push_back(&r);
   }
+  std::stable_sort(group_names.begin(), group_names.end(), [&](const std::string& a, const std::string& b) {
+    auto rank = [&](const std::string& g) {
+      auto it = std::find(options.group_order.begin(), options.group_order.end(), g);
+      return static_cast<size_t>(it - options.group_order.begin());
+    };
+    return rank(a) < rank(b);
+  });
   std::map<std::string, std::vector<CellStats>> stats;
   for (const std::string& g : group_names) {
     for (const std::string& m : options.metrics) stats[g].push_back(ComputeCellStats(groups[g], m));

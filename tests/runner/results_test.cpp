@@ -277,3 +277,25 @@ TEST(Table, CellsShowMeanCiAndFailures) {
 
 }  // namespace
 }  // namespace vantage
+
+namespace vantage {
+namespace {
+TEST(Table, GroupOrderPutsNamedGroupsFirst) {
+  std::vector<RunRecord> recs(3);
+  const char* names[] = {"iglov", "pas", "zeta"};
+  for (int i = 0; i < 3; ++i) {
+    recs[i].run_id = names[i];
+    recs[i].params["planner.name"] = names[i];
+    recs[i].outcome = RunOutcome::kOk;
+    recs[i].metrics["m"] = i;
+  }
+  TableOptions t;
+  t.group_by = {"planner.name"};
+  t.metrics = {"m"};
+  t.group_order = {"pas", "iglov"};
+  const std::string md = RenderTable(recs, t);
+  EXPECT_LT(md.find("| pas"), md.find("| iglov"));
+  EXPECT_LT(md.find("| iglov"), md.find("| zeta"));
+}
+}  // namespace
+}  // namespace vantage

@@ -44,6 +44,9 @@ struct TableOptions {
   int precision = 3;       // decimals
   // Optional display names for the metrics (same length as metrics, or empty).
   std::vector<std::string> metric_labels;
+  // Groups named here come first, in this order (e.g. the paper's planner order); the rest
+  // follow in the order of the records.
+  std::vector<std::string> group_order;
 };
 
 std::string RenderTable(const std::vector<RunRecord>& records, const TableOptions& options);
