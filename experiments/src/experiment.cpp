@@ -17,6 +17,7 @@
 #include "vantage/map/information_map.h"
 #include "vantage/metrics/evaluation.h"
 #include "vantage/metrics/trajectory_io.h"
+#include "vantage/planning/gimbal.h"
 
 namespace vantage {
 namespace fs = std::filesystem;
@@ -359,8 +360,13 @@ StatusOr<LoopResult> RunLoop(const Settings& s) {
       const Eigen::Vector3d d = plan.landing_point - track->pose.translation();
       pitch_command = std::atan2(-d.z(), d.head<2>().norm());
     }
-    simulator->CommandGimbal(plan.yaw, pitch_command);
-    commanded_yaw = plan.yaw;
+    // The planner's yaw is an angle; the joint has limits. Command the equivalent angle
+    // (± 2π) nearest the encoder reading, clamped to the joint range, so that a view crossing
+    // ±π does not swing the camera the long way round.
+    const double yaw_command = GimbalKinematics::NearestJointAngle(
+        plan.yaw, f.gimbal_yaw, s.sim.gimbal.yaw.min_angle, s.sim.gimbal.yaw.max_angle);
+    simulator->CommandGimbal(yaw_command, pitch_command);
+    commanded_yaw = yaw_command;
     out.gimbal_log.push_back({t, frame->base.arc_length, commanded_yaw, frame->gimbal.yaw, frame->gimbal.pitch});
   }
   if (slam) {

@@ -115,3 +115,22 @@ TEST(Gimbal, OptionsValidation) {
 
 }  // namespace
 }  // namespace vantage
+
+namespace vantage {
+namespace {
+
+TEST(GimbalKinematics, NearestJointAngleUnwrapsAndClamps) {
+  constexpr double kPi = std::numbers::pi;
+  // Crossing ±π: the view at +3.08 rad is the joint angle −3.20, clamped at the −π stop.
+  EXPECT_DOUBLE_EQ(GimbalKinematics::NearestJointAngle(3.08, -2.94, -kPi, kPi), -kPi);
+  // Without a stop the equivalent angle is used.
+  EXPECT_NEAR(GimbalKinematics::NearestJointAngle(3.08, -2.94, -10.0, 10.0), 3.08 - 2 * kPi, 1e-12);
+  // Ordinary commands are unchanged.
+  EXPECT_DOUBLE_EQ(GimbalKinematics::NearestJointAngle(0.3, 0.1, -kPi, kPi), 0.3);
+  EXPECT_NEAR(GimbalKinematics::NearestJointAngle(-0.3 + 2 * kPi, 0.0, -kPi, kPi), -0.3, 1e-12);
+  // Several turns away.
+  EXPECT_NEAR(GimbalKinematics::NearestJointAngle(0.5, 4 * kPi + 0.4, -20.0, 20.0), 4 * kPi + 0.5, 1e-12);
+}
+
+}  // namespace
+}  // namespace vantage

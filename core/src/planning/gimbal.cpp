@@ -80,4 +80,11 @@ std::optional<Eigen::Vector3d> GimbalKinematics::LandingPointOnPlane(
   return origin + s * axis;
 }
 
+double GimbalKinematics::NearestJointAngle(double angle, double current, double min_angle,
+                                           double max_angle) {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  const double nearest = angle + kTwoPi * std::round((current - angle) / kTwoPi);
+  return std::clamp(nearest, min_angle, max_angle);
+}
+
 }  // namespace vantage

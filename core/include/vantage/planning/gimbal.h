@@ -57,6 +57,10 @@ class GimbalKinematics {
   static void AnglesOfDirection(const Eigen::Vector3d& d, double* yaw, double* pitch,
                                 Eigen::Vector3d* dyaw = nullptr, Eigen::Vector3d* dpitch = nullptr);
 
+  // The joint angle equivalent to `angle` (± 2πk) nearest `current`, clamped into
+  // [min_angle, max_angle]: how a yaw command is sent to a joint so that a view direction
+  // crossing ±π does not turn the camera the long way round.
+  static double NearestJointAngle(double angle, double current, double min_angle, double max_angle);
   // Inverse kinematics. InvalidArgument for a non-finite point or one straight above/below the
   // gimbal centre (yaw undefined).
   StatusOr<GimbalAngles> Inverse(const Eigen::Isometry3d& base_pose,
