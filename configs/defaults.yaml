@@ -39,6 +39,8 @@ gimbal:
 slam:
   min_inliers: 30             # tracking is lost below this many inliers (issue default)
   ba_window_size: 5           # keyframes in the local bundle adjustment
+  pixel_sigma: 0.5            # pixel noise the estimator assumes [px] (√δp², Sec. V-B)
+  depth_sigma_coefficient: 1.425e-3  # depth noise it assumes: σ_z = c·z² [1/m] (Sec. V-B)
 
 map:
   resolution: 0.4             # voxel edge length [m] (Table I)

@@ -194,8 +194,9 @@ StatusOr<Settings> ReadSettings(const Config& c, std::uint64_t seed) {
 
   s.slam.min_inliers = r.Int("slam.min_inliers", 3, 10000);
   s.slam.ba_window_size = r.Int("slam.ba_window_size", 2, 100);
-  s.slam.pixel_sigma = std::sqrt(s.sim.observer.pixel_noise_variance);
-  s.slam.depth_sigma_coefficient = s.sim.observer.depth_noise_coefficient;
+  // The estimator's own noise model (what it assumes), separate from the simulated sensor's.
+  s.slam.pixel_sigma = r.Real("slam.pixel_sigma", 1e-6, 100.0);
+  s.slam.depth_sigma_coefficient = r.Real("slam.depth_sigma_coefficient", 1e-9, 1.0);
 
   s.map.resolution = r.Real("map.resolution", 0.01, 100.0);
   const std::string criterion = r.Choice("map.criterion", {"trace", "logdet", "mineig"});

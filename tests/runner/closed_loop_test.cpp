@@ -1,0 +1,88 @@
+// Issue-level checks of the closed loop (simulator -> SLAM -> map -> planner -> gimbal) on
+// worlds written for the test: they can fail if the sensing model or the estimator breaks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "vantage/experiments/experiment.h"
+
+namespace vantage {
+namespace {
+namespace fs = std::filesystem;
+
+// A flat world, one surface everywhere, an 8 m straight path (optionally leaving the start
+// patch of grass into `background`).
+std::string WriteWorld(const std::string& name, const std::string& background, double grass_density,
+                       bool grass_start_patch) {
+  const fs::path path = fs::temp_directory_path() / ("vantage_world_" + name + "_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream out(path);
+  out << "world:\n  name: " << name << "\n  seed: 11\n  bounds: {min: [-15, -15], max: [25, 15]}\n"
+      << "  background: " << background << "\n"
+      << "  surfaces:\n    grass: {density: " << grass_density << ", texture: [0.5, 1.0]}\n"
+      << "    textureless: {density: 0.3, texture: [0.05, 0.3]}\n"
+      << "  terrain: {type: flat}\n";
+  if (grass_start_patch) {
+    out << "  regions:\n    - {name: start, surface: grass, priority: 1, polygon: [[-15, -15], [7, -15], [7, 15], [-15, 15]]}\n";
+  }
+  out << "trajectory:\n  closed: false\n  waypoints:\n    - [0, 0]\n    - [8, 0]\n";
+  return path.string();
+}
+
+RunRecord RunPas(const std::string& world, const std::vector<std::string>& extra, std::uint64_t seed) {
+  std::vector<std::string> overrides = {"experiment.scenario=" + world};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  StatusOr<Config> c = LoadExperimentConfig("", overrides);
+  EXPECT_TRUE(c.ok()) << c.status().ToString();
+  RunSpec spec;
+  spec.params = {{"planner.name", "pas"}};
+  spec.seed = seed;
+  spec.id = MakeRunId(spec.params, seed);
+  return RunExperiment(*c, spec, "");
+}
+
+TEST(ClosedLoop, ApeIsSmallOnRichGroundAndGrowsAsDensityFalls) {
+  const std::string rich = WriteWorld("rich", "grass", 20.0, false);
+  const std::string sparse = WriteWorld("sparse", "grass", 6.0, false);
+  double rich_sum = 0.0, sparse_sum = 0.0;
+  constexpr int kSeeds = 3;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    const RunRecord a = RunPas(rich, {}, seed);
+    const RunRecord b = RunPas(sparse, {}, seed);
+    ASSERT_EQ(a.outcome, RunOutcome::kOk) << a.message;
+    ASSERT_EQ(b.outcome, RunOutcome::kOk) << b.message;
+    rich_sum += a.metrics.at("ape_rmse");
+    sparse_sum += b.metrics.at("ape_rmse");
+  }
+  RecordProperty("ape_rmse_rich", std::to_string(rich_sum / kSeeds));
+  RecordProperty("ape_rmse_sparse", std::to_string(sparse_sum / kSeeds));
+  EXPECT_LT(rich_sum / kSeeds, 0.05);  // 8 m on uniform grass: centimetre-level drift
+  EXPECT_GT(sparse_sum, 1.3 * rich_sum) << "rich " << rich_sum / kSeeds << " sparse " << sparse_sum / kSeeds;
+  fs::remove(rich);
+  fs::remove(sparse);
+}
+
+TEST(ClosedLoop, ACameraStaringAtWaterLosesTracking) {
+  const std::string water = WriteWorld("water", "water", 20.0, true);  // grass until x = 7 m; the camera looks 1-10 m ahead, into the water
+  const RunRecord r = RunPas(water, {}, 0);
+  EXPECT_EQ(r.outcome, RunOutcome::kTrackingLost) << r.message;
+  EXPECT_GT(r.failure_time, 0.5);  // it tracked on the grass first
+  EXPECT_LT(r.failure_time, 8.0);  // before the path ends (8 m at 1 m/s)
+  fs::remove(water);
+}
+
+TEST(ClosedLoop, ZeroNoiseGivesNearZeroError) {
+  const std::string rich = WriteWorld("clean", "grass", 20.0, false);
+  const RunRecord r = RunPas(rich,
+                          {"camera.pixel_noise_variance=0", "camera.depth_noise_coefficient=0",
+                           "camera.wrong_association_fraction=0"},
+                          0);
+  ASSERT_EQ(r.outcome, RunOutcome::kOk) << r.message;
+  EXPECT_LT(r.metrics.at("ape_rmse"), 1e-4);
+  EXPECT_LT(r.metrics.at("ape_unaligned_rmse"), 1e-4);  // started at the true pose
+  fs::remove(rich);
+}
+
+}  // namespace
+}  // namespace vantage
