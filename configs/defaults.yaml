@@ -63,6 +63,7 @@ gain:
   d_n: 0.8                    # neighbourhood radius d_n of Eq. 12 [m] (not in the paper: 2 voxels)
   motion_penalty: 1.0         # κ in λ_d = κ·(Σ I)/π (Eq. 11; κ = 1 is the paper's λ_d)
   normalization: max          # gain normalisation: none | max (divide by the largest Σ I)
+  layer: weighted             # map layer summed by the gain: fisher (I^F) | distribution (I^D) | weighted (I = I^D·I^F, Eq. 9; Fig. 7)
 
 polynomial:
   degree: 6                   # polynomial degree n per circle (Table I)
@@ -83,3 +84,14 @@ usv:
 mst:
   num_samples: 500            # random landing points per cycle (Sec. V-C)
   max_distance: 5.0           # sampling radius [m] (Sec. V-C)
+
+regression:                   # `vantage regression-eval` (Fig. 9; docs/evaluations.md)
+  distances: [10, 30, 50, 70, 90]   # locations E1..E5: distance travelled along the path [m]
+  degrees: [2, 4, 6, 8]       # polynomial degrees n to fit
+  intervals_deg: [11.46, 20, 30]    # sample intervals Δθ [deg] (11.46° = 0.2 rad, the paper's)
+  circles: middle             # sample circles evaluated: middle (i = N_AP/2) | all
+  dense_step: 0.01            # dense gain sampling step [rad] (the paper's ground truth: 0.01)
+
+map_eval:                     # `vantage map-eval` (Fig. 7; docs/evaluations.md)
+  planner: rsdt               # planner of every run (the paper's "regular sampling")
+  layers: [fisher, distribution, weighted]  # values of gain.layer compared

@@ -20,5 +20,8 @@ void RegisterMapStatsCommand(CLI::App& app, ExitCode& exit_code);
 void RegisterApeCommand(CLI::App& app, ExitCode& exit_code);  // metrics_command.cpp
 void RegisterRpeCommand(CLI::App& app, ExitCode& exit_code);
 void RegisterPlanCommand(CLI::App& app, ExitCode& exit_code);
+void RegisterRegressionEvalCommand(CLI::App& app, ExitCode& exit_code);
+void RegisterMapEvalCommand(CLI::App& app, ExitCode& exit_code);
+void RegisterExportCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace vantage::cli

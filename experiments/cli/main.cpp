@@ -31,6 +31,9 @@ int main(int argc, char** argv) {
   vantage::cli::RegisterApeCommand(app, exit_code);
   vantage::cli::RegisterRpeCommand(app, exit_code);
   vantage::cli::RegisterPlanCommand(app, exit_code);
+  vantage::cli::RegisterRegressionEvalCommand(app, exit_code);
+  vantage::cli::RegisterMapEvalCommand(app, exit_code);
+  vantage::cli::RegisterExportCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -140,6 +140,7 @@ const std::vector<PlannerKey>& PlannerKeys() {
       {"gain.d_n", "gain.neighborhood_radius", {}},
       {"gain.motion_penalty", "gain.motion_penalty", {}},
       {"gain.normalization", "gain.normalization", {}},
+      {"gain.layer", "gain.layer", {}},
       {"usv.num_yaws", "num_yaws", {"usv"}},
       {"mst.num_samples", "num_samples", {"mst"}},
       {"mst.max_distance", "max_distance", {"mst"}},
@@ -254,6 +255,7 @@ struct LoopResult {
   StampedTrajectory estimate, ground_truth;  // camera poses, same stamps
   std::vector<Eigen::Isometry3d> truth_by_frame;  // ground-truth camera pose of frame i
   std::vector<GimbalLogRow> gimbal_log;
+  std::vector<Eigen::Vector4d> landing_points;  // time, x, y, z
   std::vector<double> planning_times, objectives, solver_iterations;
   int plan_fallbacks = 0;
   int frames = 0, keyframes = 0;
@@ -262,7 +264,7 @@ struct LoopResult {
   Eigen::Vector3d failure_position = Eigen::Vector3d::Zero();
 };
 
-StatusOr<LoopResult> RunLoop(const Settings& s) {
+StatusOr<LoopResult> RunLoop(const Settings& s, const ClosedLoopObserver& observer) {
   StatusOr<sim::World> world = sim::World::Create(s.world.world);
   if (!world.ok()) return world.status();
   StatusOr<sim::Polyline> path = s.world.TrajectoryWithOffset(s.offset);
@@ -287,6 +289,7 @@ StatusOr<LoopResult> RunLoop(const Settings& s) {
   std::optional<Eigen::Vector3d> previous_landing;
   double next_plan_time = 0.0;
   double commanded_yaw = simulator->gimbal().commanded_yaw();
+  std::optional<ClosedLoopView> last_view;  // the last tracked estimate (for on_finished)
   while (!simulator->Done()) {
     if (s.max_time > 0.0 && simulator->time() > s.max_time) break;
     StatusOr<sim::SimulatedFrame> frame = simulator->NextFrame();
@@ -323,6 +326,15 @@ StatusOr<LoopResult> RunLoop(const Settings& s) {
     }
     if (track->status != TrackStatus::kOk) continue;
     if (track->is_keyframe) ++out.keyframes;
+    if (observer.on_finished) {
+      const Frame& tracked = frame->observation.frame;
+      last_view = ClosedLoopView{};
+      last_view->time = tracked.time;
+      last_view->distance = frame->base.arc_length;
+      last_view->camera_pose = track->pose;
+      last_view->base_pose =
+          track->pose * base_from_camera(tracked.gimbal_yaw, tracked.gimbal_pitch).inverse();
+    }
     const double t = frame->observation.frame.time;
     if (t + 1e-9 < next_plan_time) continue;
     next_plan_time = t + s.planning_period;
@@ -355,6 +367,18 @@ StatusOr<LoopResult> RunLoop(const Settings& s) {
     out.objectives.push_back(plan.objective);
     if (plan.solver_summary) out.solver_iterations.push_back(plan.solver_summary->iterations);
     previous_landing = plan.landing_point;
+    out.landing_points.emplace_back(t, plan.landing_point.x(), plan.landing_point.y(),
+                                    plan.landing_point.z());
+    if (observer.on_planning_cycle) {
+      ClosedLoopView view;
+      view.time = t;
+      view.distance = frame->base.arc_length;
+      view.base_pose = T_wb_est;
+      view.camera_pose = track->pose;
+      view.map = &*map;
+      view.landing_point = plan.landing_point;
+      VANTAGE_RETURN_IF_ERROR(observer.on_planning_cycle(view));
+    }
     double pitch_command = plan.pitch;
     if (s.sim.gimbal.stabilize_pitch) {
       // A stabilised gimbal takes the optical axis' depression below the horizon.
@@ -379,6 +403,10 @@ StatusOr<LoopResult> RunLoop(const Settings& s) {
       out.ground_truth.poses.push_back(out.truth_by_frame[static_cast<size_t>(p.frame_index)]);
     }
     out.map_points = map->num_points();
+  }
+  if (observer.on_finished && last_view) {
+    last_view->map = &*map;
+    VANTAGE_RETURN_IF_ERROR(observer.on_finished(*last_view));
   }
   return out;
 }
@@ -411,7 +439,8 @@ Status ValidateExperimentConfig(const Config& config) {
   return Status(planner.status().code(), "planner '" + s->planner + "': " + message);
 }
 
-RunRecord RunExperiment(const Config& base, const RunSpec& spec, const std::string& artifacts_dir) {
+RunRecord RunExperiment(const Config& base, const RunSpec& spec, const std::string& artifacts_dir,
+                        const ClosedLoopObserver& observer) {
   const auto start = std::chrono::steady_clock::now();
   RunRecord rec;
   rec.run_id = spec.id;
@@ -443,7 +472,7 @@ RunRecord RunExperiment(const Config& base, const RunSpec& spec, const std::stri
     rec.message = settings.status().message();
     return finish(rec);
   }
-  StatusOr<LoopResult> loop = RunLoop(*settings);
+  StatusOr<LoopResult> loop = RunLoop(*settings, observer);
   if (!loop.ok()) {
     rec.outcome = RunOutcome::kError;
     rec.message = loop.status().ToString();
@@ -520,6 +549,15 @@ RunRecord RunExperiment(const Config& base, const RunSpec& spec, const std::stri
         csv << loop->planning_times[i] << "," << loop->objectives[i] << "\n";
       }
       st = WriteFileAtomically((dir / "planning.csv").string(), csv.str());
+    }
+    if (st.ok()) {
+      std::ostringstream csv;
+      csv.precision(17);
+      csv << "time,x,y,z\n";
+      for (const Eigen::Vector4d& p : loop->landing_points) {
+        csv << p[0] << "," << p[1] << "," << p[2] << "," << p[3] << "\n";
+      }
+      st = WriteFileAtomically((dir / "landing_points.csv").string(), csv.str());
     }
     if (st.ok()) st = WriteFileAtomically((dir / "config.yaml").string(), config.ToYaml());
     if (!st.ok()) {

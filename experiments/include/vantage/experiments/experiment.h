@@ -7,6 +7,8 @@
 // RunExperiment() runs the closed loop for one RunSpec and returns its self-describing record;
 // it never throws and never exits: a failed run is a record with outcome kError and a message.
 
+#include <Eigen/Geometry>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,9 +36,36 @@ Status ValidateExperimentConfig(const Config& config);
 // so that records of different configurations never share an id. Not a config key.
 inline constexpr const char* kConfigHashParam = "config";
 
+class InformationMap;
+
+// What the closed loop knows at one planning cycle: the SLAM's own estimates and the map built
+// from the SLAM's map points (the planner's input) — never ground truth, except `distance`,
+// the distance travelled along the path, which evaluations use to pick locations (E1..E5).
+// The map is only valid during the callback.
+struct ClosedLoopView {
+  double time = 0.0;      // [s]
+  double distance = 0.0;  // arc length along the path [m] (for selecting locations only)
+  Eigen::Isometry3d base_pose = Eigen::Isometry3d::Identity();    // estimated world <- base
+  Eigen::Isometry3d camera_pose = Eigen::Isometry3d::Identity();  // estimated world <- camera
+  const InformationMap* map = nullptr;  // the SLAM's map points in an InformationMap
+  Eigen::Vector3d landing_point = Eigen::Vector3d::Zero();  // planned this cycle (cycles only)
+};
+
+// Optional hooks into RunExperiment's closed loop (both may be empty). on_planning_cycle is
+// called after every planning cycle; on_finished once after the last frame (also after a loss
+// of tracking) with the last tracked estimate. A non-OK Status from either aborts the run
+// (outcome kError with that message).
+struct ClosedLoopObserver {
+  std::function<Status(const ClosedLoopView&)> on_planning_cycle;
+  std::function<Status(const ClosedLoopView&)> on_finished;
+};
+
 // Runs one grid point: `base` with spec.params applied, seeded with spec.seed. If
-// `artifacts_dir` is non-empty, per-run artifacts (trajectories, gimbal log, resolved config)
-// are written to <artifacts_dir>/<run id>/.
-RunRecord RunExperiment(const Config& base, const RunSpec& spec, const std::string& artifacts_dir);
+// `artifacts_dir` is non-empty, per-run artifacts are written to <artifacts_dir>/<run id>/:
+// estimate_tum.txt, ground_truth_tum.txt (TUM, camera poses), gimbal.csv
+// (time,distance,commanded_yaw,yaw,pitch), planning.csv (planning_time_s,objective),
+// landing_points.csv (time,x,y,z: the planned landing point of every cycle) and config.yaml.
+RunRecord RunExperiment(const Config& base, const RunSpec& spec, const std::string& artifacts_dir,
+                        const ClosedLoopObserver& observer = {});
 
 }  // namespace vantage

@@ -1,0 +1,67 @@
+#include "vantage/experiments/export.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "vantage/experiments/experiment.h"
+#include "vantage/map/map_export.h"
+
+namespace vantage {
+namespace fs = std::filesystem;
+
+StatusOr<ExportSummary> ExportRun(const Config& config, const ExportOptions& options) {
+  if (options.out_dir.empty()) return Status::InvalidArgument("export: no output folder (--out)");
+  VANTAGE_RETURN_IF_ERROR(ValidateExperimentConfig(config));
+  const fs::path out(options.out_dir);
+  const fs::path staging = out / ".export-staging";
+  std::error_code ec;
+  fs::remove_all(staging, ec);
+  fs::create_directories(staging, ec);
+  if (ec)
+    return Status::IoError(options.out_dir + ": cannot create output folder: " + ec.message());
+
+  RunSpec spec;
+  spec.seed = options.seed;
+  spec.id = "run";
+  const fs::path run_dir = staging / spec.id;
+  ExportSummary summary;
+  ClosedLoopObserver observer;
+  observer.on_finished = [&](const ClosedLoopView& view) -> Status {
+    fs::create_directories(run_dir, ec);
+    if (ec) return Status::IoError(run_dir.string() + ": cannot create folder");
+    summary.final_camera = view.camera_pose.translation();
+    for (InformationLayer layer : {InformationLayer::kFisher, InformationLayer::kDistribution,
+                                   InformationLayer::kWeighted}) {
+      const std::string name = std::string("map_") + InformationLayerName(layer) + ".ot";
+      VANTAGE_RETURN_IF_ERROR(
+          WriteLayerOcTree(*view.map, layer, summary.final_camera, (run_dir / name).string()));
+    }
+    return WriteLayersCsv(*view.map, summary.final_camera, (run_dir / "map_layers.csv").string());
+  };
+  summary.record = RunExperiment(config, spec, staging.string(), observer);
+  auto discard = [&] { fs::remove_all(staging, ec); };
+  if (summary.record.outcome == RunOutcome::kError) {
+    discard();
+    return Status::Internal("export: the run failed: " + summary.record.message);
+  }
+  Status st = WriteFileAtomically((run_dir / "record.json").string(),
+                                  RunRecordToJson(summary.record) + "\n");
+  if (!st.ok()) {
+    discard();
+    return st;
+  }
+  for (const fs::directory_entry& e : fs::directory_iterator(run_dir, ec)) {
+    const fs::path target = out / e.path().filename();
+    fs::rename(e.path(), target, ec);
+    if (ec) {
+      discard();
+      return Status::IoError(target.string() + ": cannot move into place: " + ec.message());
+    }
+    summary.files.push_back(target.string());
+  }
+  discard();
+  std::sort(summary.files.begin(), summary.files.end());
+  return summary;
+}
+
+}  // namespace vantage

@@ -1,0 +1,346 @@
+#include "vantage/experiments/regression_eval.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "vantage/experiments/experiment.h"
+
+namespace vantage {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+// Sample counts ⌊A/Δθ⌋ are taken with this slack so that 9·20° counts as π.
+constexpr double kCountSlack = 1e-9;
+
+// The sampling of the evaluation: the configured circles, angles j·step for |j·step| ≤ A.
+SamplingOptions CirclesWithStep(const SamplingOptions& base, double step) {
+  SamplingOptions s = base;
+  s.angle_step = step;
+  s.num_samples = 2 * static_cast<int>(std::floor(base.max_angle() / step + kCountSlack));
+  return s;
+}
+
+std::string FormatDouble(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+bool RegressionEvalOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& m) {
+    if (error != nullptr) *error = m;
+    return false;
+  };
+  if (distances.empty()) return fail("regression.distances must not be empty");
+  for (double d : distances) {
+    if (!(d >= 0.0) || !std::isfinite(d)) return fail("regression.distances must be >= 0 [m]");
+  }
+  if (degrees.empty()) return fail("regression.degrees must not be empty");
+  if (intervals_deg.empty()) return fail("regression.intervals_deg must not be empty");
+  if (!(dense_step > 0.0) || !std::isfinite(dense_step))
+    return fail("regression.dense_step must be > 0");
+  if (!sampling.IsValid(error) || !gain.IsValid(error)) return false;
+  for (double iv : intervals_deg) {
+    if (!(iv > 0.0) || !std::isfinite(iv)) return fail("regression.intervals_deg must be > 0");
+    const int samples = CirclesWithStep(sampling, iv * kDegToRad).points_per_circle();
+    for (int n : degrees) {
+      if (n < 1) return fail("regression.degrees must be >= 1 (got " + std::to_string(n) + ")");
+      if (samples < n + 1) {
+        return fail("regression.degrees: degree " + std::to_string(n) + " needs " +
+                    std::to_string(n + 1) + " samples, interval " + FormatDouble(iv) + "° gives " +
+                    std::to_string(samples));
+      }
+    }
+  }
+  return true;
+}
+
+StatusOr<RegressionEvalOptions> ReadRegressionEvalOptions(const Config& c) {
+  RegressionEvalOptions o;
+  auto where = [&c](const std::string& key, const std::string& why) {
+    return Status::InvalidArgument(c.Where(key) + ": key '" + key + "': " + why);
+  };
+  StatusOr<std::vector<double>> distances = c.GetDoubleList("regression.distances");
+  if (!distances.ok()) return distances.status();
+  o.distances = *distances;
+  std::sort(o.distances.begin(), o.distances.end());
+  StatusOr<std::vector<double>> degrees = c.GetDoubleList("regression.degrees");
+  if (!degrees.ok()) return degrees.status();
+  o.degrees.clear();
+  for (double d : *degrees) {
+    if (d != std::round(d) || d < 1 || d > 30)
+      return where("regression.degrees", "degrees must be integers in [1, 30]");
+    o.degrees.push_back(static_cast<int>(d));
+  }
+  StatusOr<std::vector<double>> intervals = c.GetDoubleList("regression.intervals_deg");
+  if (!intervals.ok()) return intervals.status();
+  o.intervals_deg = *intervals;
+  StatusOr<std::string> circles = c.GetChoice("regression.circles", {"middle", "all"});
+  if (!circles.ok()) return circles.status();
+  o.all_circles = *circles == "all";
+  StatusOr<double> dense = c.GetDouble("regression.dense_step", 1e-4, 0.1);
+  if (!dense.ok()) return dense.status();
+  o.dense_step = *dense;
+  StatusOr<std::string> fit = c.GetChoice("polynomial.fit", {"qr", "normal"});
+  if (!fit.ok()) return fit.status();
+  o.fit = *fit == "normal" ? PolynomialFitMethod::kNormalEquations : PolynomialFitMethod::kScaledQr;
+
+  struct RealKey {
+    const char* key;
+    double lo, hi;
+    double* target;
+  };
+  double delta_theta_deg = 0.0;
+  for (const RealKey& k :
+       std::vector<RealKey>{{"sampling.p_min", 0.01, 100.0, &o.sampling.min_radius},
+                            {"sampling.delta_d", 0.001, 100.0, &o.sampling.radius_step},
+                            {"sampling.delta_theta_deg", 0.01, 180.0, &delta_theta_deg},
+                            {"gain.d_n", 0.001, 100.0, &o.gain.neighborhood_radius},
+                            {"gain.motion_penalty", 0.0, 100.0, &o.gain.motion_penalty}}) {
+    StatusOr<double> v = c.GetDouble(k.key, k.lo, k.hi);
+    if (!v.ok()) return v.status();
+    *k.target = *v;
+  }
+  o.sampling.angle_step = delta_theta_deg * kDegToRad;
+  StatusOr<std::int64_t> n_ap = c.GetInt("sampling.n_ap", 0, 1000);
+  if (!n_ap.ok()) return n_ap.status();
+  o.sampling.num_anchor_points = static_cast<int>(*n_ap);
+  StatusOr<std::int64_t> n_sp = c.GetInt("sampling.n_sp", 2, 100000);
+  if (!n_sp.ok()) return n_sp.status();
+  o.sampling.num_samples = static_cast<int>(*n_sp);
+  o.gain.normalization = GainNormalization::kNone;  // normalised per circle below
+
+  std::string why;
+  if (!o.IsValid(&why)) {
+    // Name the key the message starts with, and where it was set.
+    std::string key = why.substr(0, why.find(' '));
+    if (!key.empty() && key.back() == ':') key.pop_back();
+    if (c.Has(key)) return Status::InvalidArgument(c.Where(key) + ": " + why);
+    return Status::InvalidArgument(why);
+  }
+  return o;
+}
+
+Status EvaluateRegressionAt(const InformationMap& map, const RegressionLocation& location,
+                            const RegressionEvalOptions& options, std::vector<RegressionRow>* rows,
+                            std::vector<RegressionCurveRow>* curves) {
+  std::string why;
+  if (!options.IsValid(&why)) return Status::InvalidArgument(why);
+  if (!location.camera.allFinite() || !std::isfinite(location.motion_yaw) ||
+      !std::isfinite(location.ground_height)) {
+    return Status::InvalidArgument(location.name + ": non-finite location");
+  }
+  const double radius = options.sampling.max_radius() + options.gain.neighborhood_radius +
+                        options.gain.surface_search_radius + map.resolution();
+  const LocalInformation local = LocalInformation::Gather(map, location.camera, radius);
+  const SamplingOptions dense_sampling = CirclesWithStep(options.sampling, options.dense_step);
+  const SampleGrid dense = EvaluateSampleGrid(local, location.camera, location.motion_yaw,
+                                              location.ground_height, dense_sampling, options.gain);
+  std::vector<int> circles;
+  if (options.all_circles) {
+    for (int i = 0; i < options.sampling.num_circles(); ++i) circles.push_back(i);
+  } else {
+    circles.push_back(options.sampling.num_anchor_points / 2);
+  }
+  for (double interval_deg : options.intervals_deg) {
+    const SamplingOptions sample_sampling =
+        CirclesWithStep(options.sampling, interval_deg * kDegToRad);
+    const SampleGrid samples =
+        EvaluateSampleGrid(local, location.camera, location.motion_yaw, location.ground_height,
+                           sample_sampling, options.gain);
+    const double half_range = sample_sampling.max_angle();
+    for (int circle : circles) {
+      // Normalise by the largest dense information sum on this circle.
+      double max_info = 0.0;
+      for (int j = 0; j < dense.points_per_circle; ++j) {
+        max_info =
+            std::max(max_info, dense.information[static_cast<size_t>(dense.Index(circle, j))]);
+      }
+      if (!(max_info > 0.0)) {
+        return Status::FailedPrecondition(
+            location.name + ": no information on the circle of radius " +
+            FormatDouble(dense.radii[static_cast<size_t>(circle)]) + " m (empty map there)");
+      }
+      const double scale = 1.0 / max_info;
+      std::vector<double> dense_theta, dense_gain;  // dense points within ±half_range
+      for (int j = 0; j < dense.points_per_circle; ++j) {
+        const double theta = dense.angles[static_cast<size_t>(j)];
+        if (std::abs(theta) > half_range + kCountSlack) continue;
+        dense_theta.push_back(theta);
+        dense_gain.push_back(scale * dense.gains[static_cast<size_t>(dense.Index(circle, j))]);
+      }
+      std::vector<double> sample_gain;
+      for (int j = 0; j < samples.points_per_circle; ++j) {
+        sample_gain.push_back(scale * samples.gains[static_cast<size_t>(samples.Index(circle, j))]);
+      }
+      const size_t best_dense = static_cast<size_t>(
+          std::max_element(dense_gain.begin(), dense_gain.end()) - dense_gain.begin());
+      const size_t best_sample = static_cast<size_t>(
+          std::max_element(sample_gain.begin(), sample_gain.end()) - sample_gain.begin());
+      for (int degree : options.degrees) {
+        PolynomialFitOptions fit_options;
+        fit_options.degree = degree;
+        fit_options.method = options.fit;
+        const auto start = std::chrono::steady_clock::now();
+        StatusOr<PolynomialFitter> fitter = PolynomialFitter::Create(samples.angles, fit_options);
+        if (!fitter.ok()) return fitter.status();
+        StatusOr<Polynomial1d> f = fitter->Fit(sample_gain);
+        const double fit_us =
+            std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+                .count();
+        if (!f.ok()) {
+          return Status(f.status().code(), location.name + ": degree " + std::to_string(degree) +
+                                               " fit: " + f.status().message());
+        }
+        BestPointOptions best_options;
+        best_options.method = BestPointMethod::kExactRoots;
+        const BestPoint best = MaximizeOnInterval(*f, -half_range, half_range,
+                                                  samples.angles[best_sample], best_options);
+        RegressionRow row;
+        row.location = location.name;
+        row.distance_m = location.distance;
+        row.circle_radius = dense.radii[static_cast<size_t>(circle)];
+        row.degree = degree;
+        row.interval_deg = interval_deg;
+        row.theta_best = dense_theta[best_dense];
+        row.theta_poly = best.theta;
+        row.theta_err = std::abs(WrapAngle(row.theta_best - row.theta_poly));
+        double sq = 0.0;
+        for (size_t j = 0; j < sample_gain.size(); ++j) {
+          sq += std::pow(f->Value(samples.angles[j]) - sample_gain[j], 2);
+        }
+        row.gain_rmse_samples = std::sqrt(sq / static_cast<double>(sample_gain.size()));
+        sq = 0.0;
+        double max_err = 0.0;
+        for (size_t j = 0; j < dense_gain.size(); ++j) {
+          const double value = f->Value(dense_theta[j]);
+          const double e = value - dense_gain[j];
+          sq += e * e;
+          max_err = std::max(max_err, std::abs(e));
+          if (curves != nullptr && circle == circles.front()) {
+            curves->push_back(
+                {location.name, degree, interval_deg, dense_theta[j], dense_gain[j], value});
+          }
+        }
+        row.gain_rmse_dense = std::sqrt(sq / static_cast<double>(dense_gain.size()));
+        row.gain_max_err_dense = max_err;
+        row.fit_time_us = fit_us;
+        if (rows != nullptr) rows->push_back(row);
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+StatusOr<RegressionEvalResult> RunRegressionEval(const Config& config, std::uint64_t seed) {
+  StatusOr<RegressionEvalOptions> options = ReadRegressionEvalOptions(config);
+  if (!options.ok()) return options.status();
+  VANTAGE_RETURN_IF_ERROR(ValidateExperimentConfig(config));
+  RegressionEvalResult result;
+  size_t next = 0;
+  ClosedLoopObserver observer;
+  observer.on_planning_cycle = [&](const ClosedLoopView& view) -> Status {
+    while (next < options->distances.size() && view.distance >= options->distances[next]) {
+      RegressionLocation loc;
+      loc.name = "E" + std::to_string(next + 1);
+      loc.distance = options->distances[next];
+      loc.camera = view.camera_pose.translation();
+      loc.motion_yaw = YawOf(view.base_pose.linear().col(0));
+      loc.ground_height = view.base_pose.translation().z();
+      VANTAGE_RETURN_IF_ERROR(
+          EvaluateRegressionAt(*view.map, loc, *options, &result.rows, &result.curves));
+      result.locations.push_back(loc);
+      ++next;
+    }
+    return Status::Ok();
+  };
+  RunSpec spec;
+  spec.seed = seed;
+  spec.id = "regression-eval,seed=" + std::to_string(seed);
+  const RunRecord record = RunExperiment(config, spec, "", observer);
+  if (record.outcome == RunOutcome::kError)
+    return Status::Internal("closed loop: " + record.message);
+  if (next < options->distances.size()) {
+    const double travelled =
+        record.metrics.count("distance_m") ? record.metrics.at("distance_m") : 0.0;
+    return Status::InvalidArgument(
+        config.Where("regression.distances") + ": key 'regression.distances': location E" +
+        std::to_string(next + 1) + " at " + FormatDouble(options->distances[next]) +
+        " m not reached: the run ended after " + FormatDouble(travelled) + " m (" +
+        RunOutcomeName(record.outcome) + (record.message.empty() ? "" : ": " + record.message) +
+        ")");
+  }
+  return result;
+}
+
+std::string RegressionRowsCsv(const std::vector<RegressionRow>& rows) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "location,distance_m,circle_radius,degree,interval_deg,theta_best,theta_poly,theta_err,"
+        "gain_rmse_samples,gain_rmse_dense,gain_max_err_dense,fit_time_us\n";
+  for (const RegressionRow& r : rows) {
+    os << r.location << "," << r.distance_m << "," << r.circle_radius << "," << r.degree << ","
+       << r.interval_deg << "," << r.theta_best << "," << r.theta_poly << "," << r.theta_err << ","
+       << r.gain_rmse_samples << "," << r.gain_rmse_dense << "," << r.gain_max_err_dense << ","
+       << r.fit_time_us << "\n";
+  }
+  return os.str();
+}
+
+std::string RegressionCurvesCsv(const std::vector<RegressionCurveRow>& curves) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "location,degree,interval_deg,theta,gain_dense,gain_poly\n";
+  for (const RegressionCurveRow& c : curves) {
+    os << c.location << "," << c.degree << "," << c.interval_deg << "," << c.theta << ","
+       << c.gain_dense << "," << c.gain_poly << "\n";
+  }
+  return os.str();
+}
+
+std::string RegressionSummaryTable(const std::vector<RegressionRow>& rows) {
+  std::vector<int> degrees;
+  std::vector<double> intervals;
+  std::map<std::pair<int, double>, double> worst;
+  for (const RegressionRow& r : rows) {
+    if (std::find(degrees.begin(), degrees.end(), r.degree) == degrees.end())
+      degrees.push_back(r.degree);
+    if (std::find(intervals.begin(), intervals.end(), r.interval_deg) == intervals.end()) {
+      intervals.push_back(r.interval_deg);
+    }
+    double& w = worst[{r.degree, r.interval_deg}];
+    w = std::max(w, r.theta_err);
+  }
+  std::ostringstream os;
+  os << "max θ_err [rad] over locations (paper, Fig. 9: ≤ 0.133 at n = 6, Δθ = 0.2 rad)\n";
+  os << "| degree |";
+  for (double iv : intervals) {
+    char cell[64];
+    std::snprintf(cell, sizeof(cell), " Δθ = %.2f° (%.3f rad) |", iv, iv * kDegToRad);
+    os << cell;
+  }
+  os << "\n|---|";
+  for (size_t i = 0; i < intervals.size(); ++i) os << "---|";
+  os << "\n";
+  for (int n : degrees) {
+    os << "| " << n << " |";
+    for (double iv : intervals) {
+      char cell[32];
+      std::snprintf(cell, sizeof(cell), " %.3f |", worst[{n, iv}]);
+      os << cell;
+    }
+    os << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace vantage

@@ -1,0 +1,197 @@
+// regression-eval (Fig. 9): the evaluation on a hand-built map with a known gain curve, the
+// CSV layout, config errors, and the closed-loop driver on a short run.
+#include "vantage/experiments/regression_eval.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "vantage/experiments/experiment.h"
+
+namespace vantage {
+namespace {
+
+// Flat ground covered uniformly with points (spacing 0.1 m) out to `disk_radius` around the
+// origin: the information sum S(θ) along a circle around a camera above the origin is the
+// same in every direction (up to the voxel lattice), so the gain is the tent
+// g(θ) = S·(1 − |θ|/π) of Eq. 12 with κ = 1: argmax θ = 0, g(±π/2) = g(0)/2.
+InformationMap UniformDiskMap(double disk_radius) {
+  StatusOr<InformationMap> map = InformationMap::Create(InformationMapOptions{});
+  EXPECT_TRUE(map.ok());
+  constexpr double kSpacing = 0.1;
+  PointId id = 0;
+  const int n = static_cast<int>(disk_radius / kSpacing);
+  for (int i = -n; i <= n; ++i) {
+    for (int j = -n; j <= n; ++j) {
+      const Eigen::Vector3d p(i * kSpacing + 0.05, j * kSpacing + 0.05, 0.05);
+      if (p.head<2>().norm() > disk_radius) continue;
+      EXPECT_TRUE(map->Insert(id++, p).ok());
+    }
+  }
+  return std::move(*map);
+}
+
+RegressionEvalOptions DefaultOptions() {
+  StatusOr<Config> c = LoadExperimentConfig("", {});
+  EXPECT_TRUE(c.ok());
+  StatusOr<RegressionEvalOptions> o = ReadRegressionEvalOptions(*c);
+  EXPECT_TRUE(o.ok()) << o.status().ToString();
+  return *o;
+}
+
+RegressionLocation Origin() {
+  RegressionLocation loc;
+  loc.name = "E1";
+  loc.distance = 10.0;
+  loc.camera = Eigen::Vector3d(0.0, 0.0, 1.0);
+  loc.motion_yaw = 0.4;
+  loc.ground_height = 0.0;
+  return loc;
+}
+
+TEST(RegressionEval, DefaultsAreTheIssueGrid) {
+  const RegressionEvalOptions o = DefaultOptions();
+  EXPECT_EQ(o.distances, (std::vector<double>{10, 30, 50, 70, 90}));
+  EXPECT_EQ(o.degrees, (std::vector<int>{2, 4, 6, 8}));
+  EXPECT_EQ(o.intervals_deg, (std::vector<double>{11.46, 20, 30}));
+  EXPECT_FALSE(o.all_circles);
+  EXPECT_DOUBLE_EQ(o.dense_step, 0.01);
+}
+
+TEST(RegressionEval, TentGainHasItsArgmaxAtZeroAndHighDegreesFindIt) {
+  const InformationMap map = UniformDiskMap(8.0);
+  const RegressionEvalOptions o = DefaultOptions();
+  std::vector<RegressionRow> rows;
+  std::vector<RegressionCurveRow> curves;
+  ASSERT_TRUE(EvaluateRegressionAt(map, Origin(), o, &rows, &curves).ok());
+  ASSERT_EQ(rows.size(), o.degrees.size() * o.intervals_deg.size());
+  const double middle_radius = o.sampling.Radius(o.sampling.num_anchor_points / 2);
+  for (const RegressionRow& r : rows) {
+    EXPECT_EQ(r.location, "E1");
+    EXPECT_DOUBLE_EQ(r.circle_radius, middle_radius);
+    // The dense argmax of the tent is θ = 0 (within one lattice wobble of the voxel grid).
+    EXPECT_LE(std::abs(r.theta_best), 0.05) << "degree " << r.degree;
+    EXPECT_GE(r.gain_rmse_dense, 0.0);
+    EXPECT_GE(r.gain_max_err_dense, r.gain_rmse_dense);
+    EXPECT_DOUBLE_EQ(r.theta_err, std::abs(WrapAngle(r.theta_best - r.theta_poly)));
+    if (r.degree >= 6)
+      EXPECT_LE(r.theta_err, 0.2) << "degree " << r.degree << " Δθ " << r.interval_deg;
+  }
+  // Higher degree fits the tent better over the dense grid (same interval).
+  auto rmse = [&](int degree, double interval) {
+    for (const RegressionRow& r : rows) {
+      if (r.degree == degree && r.interval_deg == interval) return r.gain_rmse_dense;
+    }
+    return -1.0;
+  };
+  EXPECT_LT(rmse(8, 11.46), rmse(2, 11.46));
+  // The dense curve is the tent, normalised: g(0) ≈ 1, g(±π/2) ≈ 1/2.
+  for (const RegressionCurveRow& c : curves) {
+    if (c.degree != 6 || c.interval_deg != 20) continue;
+    EXPECT_NEAR(c.gain_dense, 1.0 - std::abs(c.theta) / std::numbers::pi, 0.08)
+        << "θ = " << c.theta;
+  }
+}
+
+TEST(RegressionEval, AllCirclesGiveOneRowPerCircle) {
+  const InformationMap map = UniformDiskMap(8.0);
+  RegressionEvalOptions o = DefaultOptions();
+  o.all_circles = true;
+  o.degrees = {6};
+  o.intervals_deg = {20};
+  std::vector<RegressionRow> rows;
+  ASSERT_TRUE(EvaluateRegressionAt(map, Origin(), o, &rows, nullptr).ok());
+  EXPECT_EQ(rows.size(), static_cast<size_t>(o.sampling.num_circles()));
+}
+
+TEST(RegressionEval, EmptyMapIsAnErrorNotANaN) {
+  StatusOr<InformationMap> map = InformationMap::Create(InformationMapOptions{});
+  ASSERT_TRUE(map.ok());
+  std::vector<RegressionRow> rows;
+  Status s = EvaluateRegressionAt(*map, Origin(), DefaultOptions(), &rows, nullptr);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("no information"), std::string::npos) << s.message();
+}
+
+TEST(RegressionEval, CsvHasTheIssueColumnsAndOneLinePerRow) {
+  const InformationMap map = UniformDiskMap(8.0);
+  const RegressionEvalOptions o = DefaultOptions();
+  std::vector<RegressionRow> rows;
+  std::vector<RegressionCurveRow> curves;
+  ASSERT_TRUE(EvaluateRegressionAt(map, Origin(), o, &rows, &curves).ok());
+  std::istringstream csv(RegressionRowsCsv(rows));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line,
+            "location,distance_m,circle_radius,degree,interval_deg,theta_best,theta_poly,theta_err,"
+            "gain_rmse_samples,gain_rmse_dense,gain_max_err_dense,fit_time_us");
+  size_t n = 0;
+  while (std::getline(csv, line)) {
+    ++n;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 11) << line;
+  }
+  EXPECT_EQ(n, rows.size());
+  std::istringstream curves_csv(RegressionCurvesCsv(curves));
+  std::getline(curves_csv, line);
+  EXPECT_EQ(line, "location,degree,interval_deg,theta,gain_dense,gain_poly");
+  // One dense curve per degree × interval: the dense points within each interval's range.
+  size_t expected = 0;
+  for (double iv : o.intervals_deg) {
+    const double step = iv * std::numbers::pi / 180.0;
+    const double half = std::floor(o.sampling.max_angle() / step + 1e-9) * step;
+    const int k = static_cast<int>(std::floor(o.sampling.max_angle() / o.dense_step + 1e-9));
+    size_t points = 0;
+    for (int j = -k; j <= k; ++j) points += std::abs(j * o.dense_step) <= half + 1e-9 ? 1 : 0;
+    expected += points * o.degrees.size();
+  }
+  EXPECT_EQ(curves.size(), expected);
+  const std::string table = RegressionSummaryTable(rows);
+  EXPECT_NE(table.find("0.133"), std::string::npos);
+  EXPECT_NE(table.find("| 6 |"), std::string::npos) << table;
+}
+
+TEST(RegressionEval, BadConfigNamesTheKey) {
+  for (const auto& [assignment, key] : std::vector<std::pair<std::string, std::string>>{
+           {"regression.degrees=[2, 4.5]", "regression.degrees"},
+           {"regression.degrees=[20]", "regression.degrees"},  // needs 21 samples at 30°
+           {"regression.circles=outer", "regression.circles"},
+           {"regression.dense_step=0", "regression.dense_step"},
+           {"regression.intervals_deg=[-3]", "regression.intervals_deg"},
+           {"regression.distances=[]", "regression.distances"}}) {
+    StatusOr<Config> c = LoadExperimentConfig("", {assignment});
+    ASSERT_TRUE(c.ok()) << assignment << ": " << c.status().ToString();
+    StatusOr<RegressionEvalOptions> o = ReadRegressionEvalOptions(*c);
+    ASSERT_FALSE(o.ok()) << assignment;
+    EXPECT_NE(o.status().message().find(key), std::string::npos) << o.status().message();
+  }
+}
+
+// The closed-loop driver on the first metres of Sim2 (rsdt: the fastest informed planner).
+TEST(RegressionEval, ClosedLoopEvaluatesEachLocationOnTheSlamMap) {
+  StatusOr<Config> c = LoadExperimentConfig(
+      "sim2", {"planner.name=rsdt", "experiment.max_time=3.5", "regression.distances=[1.0, 2.5]",
+               "regression.degrees=[6]", "regression.intervals_deg=[11.46]"});
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  StatusOr<RegressionEvalResult> r = RunRegressionEval(*c, 0);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_EQ(r->locations.size(), 2u);
+  EXPECT_EQ(r->locations[1].name, "E2");
+  EXPECT_GT((r->locations[1].camera - r->locations[0].camera).head<2>().norm(), 1.0);
+  ASSERT_EQ(r->rows.size(), 2u);
+  for (const RegressionRow& row : r->rows) EXPECT_TRUE(std::isfinite(row.theta_err));
+
+  // A location the run never reaches names the key.
+  c = LoadExperimentConfig(
+      "sim2", {"planner.name=rsdt", "experiment.max_time=1.0", "regression.distances=[50]",
+               "regression.degrees=[6]", "regression.intervals_deg=[20]"});
+  ASSERT_TRUE(c.ok());
+  r = RunRegressionEval(*c, 0);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("regression.distances"), std::string::npos)
+      << r.status().message();
+}
+
+}  // namespace
+}  // namespace vantage
