@@ -123,6 +123,12 @@ Status ReadCommon(ParamReader& r, PlannerCommonOptions* c) {
       {{"none", GainNormalization::kNone}, {"max", GainNormalization::kMaxInformation}},
       &c->gain.normalization));
   VANTAGE_RETURN_IF_ERROR(r.Double("gain.surface_search_radius", &c->gain.surface_search_radius));
+  VANTAGE_RETURN_IF_ERROR(
+      r.Choice<InformationLayer>("gain.layer",
+                                 {{"fisher", InformationLayer::kFisher},
+                                  {"distribution", InformationLayer::kDistribution},
+                                  {"weighted", InformationLayer::kWeighted}},
+                                 &c->gain.layer));
   VANTAGE_RETURN_IF_ERROR(r.Double("gimbal.mount_x", &c->gimbal.mount_offset.x()));
   VANTAGE_RETURN_IF_ERROR(r.Double("gimbal.mount_y", &c->gimbal.mount_offset.y()));
   VANTAGE_RETURN_IF_ERROR(r.Double("gimbal.mount_z", &c->gimbal.mount_offset.z()));

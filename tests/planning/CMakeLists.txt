@@ -1,10 +1,10 @@
 vantage_add_test(vantage_planning_tests
   SOURCES sampling_test.cpp polynomial_test.cpp gimbal_test.cpp horizon_test.cpp
-          planners_test.cpp io_test.cpp
+          planners_test.cpp io_test.cpp gain_layer_test.cpp
   LIBS vantage::core)
 
 vantage_add_test(vantage_planning_factory_tests
-  SOURCES planner_factory_test.cpp
+  SOURCES planner_factory_test.cpp planner_factory_layer_test.cpp
   LIBS vantage::experiments)
 
 # The `vantage plan` CLI end to end: JSON records with the contract fields; bad files name the

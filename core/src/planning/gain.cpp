@@ -156,6 +156,12 @@ std::optional<double> LocalInformation::ColumnTop(int x, int y) const {
   return column_top_[i];
 }
 
+void LocalInformation::SetLayer(InformationLayer layer) {
+  if (layer == layer_) return;
+  layer_ = layer;
+  ++stamp_;  // invalidates every cached weight
+}
+
 double LocalInformation::Weight(int voxel, const Eigen::Vector3d& camera) const {
   if (!(camera == camera_)) {
     camera_ = camera;
@@ -164,7 +170,17 @@ double LocalInformation::Weight(int voxel, const Eigen::Vector3d& camera) const 
   const size_t i = static_cast<size_t>(voxel);
   if (weight_stamp_[i] != stamp_) {
     weight_stamp_[i] = stamp_;
-    weighted_[i] = distribution_[i] * FisherInformation(fisher_, camera, centers_[i]);
+    switch (layer_) {
+      case InformationLayer::kFisher:
+        weighted_[i] = FisherInformation(fisher_, camera, centers_[i]);
+        break;
+      case InformationLayer::kDistribution:
+        weighted_[i] = distribution_[i];
+        break;
+      case InformationLayer::kWeighted:
+        weighted_[i] = distribution_[i] * FisherInformation(fisher_, camera, centers_[i]);
+        break;
+    }
   }
   return weighted_[i];
 }

@@ -162,8 +162,9 @@ class PasPlanner final : public Planner {
     r.status = PlanStatus::kOk;
     const double pitch = FixedViewPitch(o_.common);
     r.landing_point = FixedViewLandingPoint(in, gimbal_, 0.0, pitch, o_.common.fallback_distance);
-    const LocalInformation local =
+    LocalInformation local =
         LocalInformation::OnDemand(*in.map, r.landing_point, o_.common.gain.neighborhood_radius);
+    local.SetLayer(o_.common.gain.layer);
     r.objective = -local.NeighborhoodInformation(
         gimbal_.CenterInWorld(in.base_pose), r.landing_point, o_.common.gain.neighborhood_radius);
     Finish(in, gimbal_, start, &r);
@@ -188,7 +189,8 @@ class UsvPlanner final : public Planner {
     const auto start = Clock::now();
     if (Status s = ValidateInput(in); !s.ok()) return Failed(s);
     const Step now = CurrentStep(in, gimbal_);
-    const LocalInformation local = LocalInformation::Gather(*in.map, now.camera, o_.max_range);
+    LocalInformation local = LocalInformation::Gather(*in.map, now.camera, o_.max_range);
+    local.SetLayer(o_.common.gain.layer);
     const double pitch = FixedViewPitch(o_.common);
     const double tan_h = std::tan(0.5 * o_.horizontal_fov);
     const double tan_v = std::tan(0.5 * o_.vertical_fov);
@@ -254,6 +256,7 @@ class MstPlanner final : public Planner {
     const GainOptions& gain = o_.common.gain;
     local_.ResetOnDemand(*in.map, now.camera,
                          o_.max_distance + gain.neighborhood_radius + gain.surface_search_radius);
+    local_.SetLayer(gain.layer);
     const LocalInformation& local = local_;
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     double best_info = 0.0;
@@ -305,6 +308,7 @@ class RsdtPlanner final : public Planner {
     if (Status s = ValidateInput(in); !s.ok()) return Failed(s);
     const Step now = CurrentStep(in, gimbal_);
     local_.ResetOnDemand(*in.map, now.camera, RegionRadius(o_.common));
+    local_.SetLayer(o_.common.gain.layer);
     const LocalInformation& local = local_;
     SampleGrid grid = EvaluateSampleGrid(local, now.camera, now.motion_yaw, now.ground,
                                          o_.common.sampling, o_.common.gain);
@@ -354,6 +358,7 @@ class IglovPlanner final : public Planner {
     double spread = 0.0;
     for (const Step& s : steps) spread = std::max(spread, (s.camera - center).norm());
     local_.ResetOnDemand(*in.map, center, spread + RegionRadius(c));
+    local_.SetLayer(c.gain.layer);
     const LocalInformation& local = local_;
 
     std::vector<SampleGrid> grids;

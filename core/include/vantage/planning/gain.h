@@ -39,11 +39,10 @@
 #include <vector>
 
 #include "vantage/map/fisher.h"
+#include "vantage/map/information_map.h"
 #include "vantage/planning/sampling.h"
 
 namespace vantage {
-
-class InformationMap;
 
 enum class GainNormalization { kNone, kMaxInformation };
 const char* GainNormalizationName(GainNormalization n);
@@ -57,6 +56,10 @@ struct GainOptions {
   GainNormalization normalization = GainNormalization::kMaxInformation;
   // Horizontal search radius of the terrain height [m] (one voxel edge).
   double surface_search_radius = 0.4;
+  // Which information a voxel contributes to S_{i,j} (and to the usv/mst/pas scores): the
+  // paper's fused I = I^D·I^F (Eq. 9, default), or one of Fig. 6's single layers (I^F only,
+  // I^D only) for ablations such as the Fig. 7 map evaluation.
+  InformationLayer layer = InformationLayer::kWeighted;
   bool IsValid(std::string* error) const;
 };
 
@@ -79,13 +82,19 @@ class LocalInformation {
   bool empty() const { return centers_.empty(); }
   std::size_t num_voxels() const { return centers_.size(); }
 
-  // Σ of I = I^D·I^F(camera) (Eq. 9) over the local voxels within `radius` of p.
+  // Layer whose values the queries below sum (default kWeighted, Eq. 9). Kept across
+  // ResetOnDemand; changing it invalidates the cached per-voxel values.
+  void SetLayer(InformationLayer layer);
+  InformationLayer layer() const { return layer_; }
+
+  // Σ of the layer's information (default I = I^D·I^F(camera), Eq. 9) over the local voxels
+  // within `radius` of p.
   double NeighborhoodInformation(const Eigen::Vector3d& camera, const Eigen::Vector3d& p,
                                  double radius) const;
   // Highest occupied voxel centre z within horizontal distance `radius` of (x, y).
   std::optional<double> SurfaceHeight(double x, double y, double radius) const;
-  // I^D·I^F(camera) of every local voxel: f(center, weighted information). OnDemand: only the
-  // voxels fetched so far.
+  // The layer's information (default I^D·I^F(camera)) of every local voxel:
+  // f(center, information). OnDemand: only the voxels fetched so far.
   void ForEachWeighted(const Eigen::Vector3d& camera,
                        const std::function<void(const Eigen::Vector3d&, double)>& f) const;
 
@@ -101,6 +110,7 @@ class LocalInformation {
   double Weight(int voxel, const Eigen::Vector3d& camera) const;
 
   const InformationMap* map_ = nullptr;  // OnDemand only
+  InformationLayer layer_ = InformationLayer::kWeighted;
   FisherOptions fisher_;
   double resolution_ = 0.0;
   int key_origin_[3] = {0, 0, 0};                     // map key of local cell (0, 0, 0)
@@ -111,7 +121,7 @@ class LocalInformation {
   mutable std::vector<char> column_known_;
   mutable std::vector<Eigen::Vector3d> centers_;
   mutable std::vector<double> distribution_;  // I^D
-  mutable std::vector<double> weighted_;      // cached I for camera_
+  mutable std::vector<double> weighted_;      // cached layer value for camera_
   mutable std::vector<std::uint32_t> weight_stamp_;
   mutable std::uint32_t stamp_ = 0;
   mutable Eigen::Vector3d camera_ =

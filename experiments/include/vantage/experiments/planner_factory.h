@@ -7,6 +7,8 @@
 //   common:  sampling.min_radius, sampling.radius_step, sampling.num_anchor_points,
 //            sampling.num_samples, sampling.angle_step_deg, gain.neighborhood_radius,
 //            gain.motion_penalty, gain.normalization (none|max), gain.surface_search_radius,
+//            gain.layer (fisher|distribution|weighted: the information each voxel contributes,
+//            I^F, I^D or I^D·I^F of Eq. 9; default weighted),
 //            gimbal.mount_x, gimbal.mount_y, gimbal.mount_z, gimbal.min_yaw_deg,
 //            gimbal.max_yaw_deg, gimbal.min_pitch_deg, gimbal.max_pitch_deg,
 //            fallback_distance, prediction_time_step
