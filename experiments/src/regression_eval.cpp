@@ -118,6 +118,11 @@ StatusOr<RegressionEvalOptions> ReadRegressionEvalOptions(const Config& c) {
   if (!n_sp.ok()) return n_sp.status();
   o.sampling.num_samples = static_cast<int>(*n_sp);
   o.gain.normalization = GainNormalization::kNone;  // normalised per circle below
+  StatusOr<std::string> layer = c.GetChoice("gain.layer", {"fisher", "distribution", "weighted"});
+  if (!layer.ok()) return layer.status();
+  o.gain.layer = *layer == "fisher"         ? InformationLayer::kFisher
+                 : *layer == "distribution" ? InformationLayer::kDistribution
+                                            : InformationLayer::kWeighted;
 
   std::string why;
   if (!o.IsValid(&why)) {
@@ -141,7 +146,8 @@ Status EvaluateRegressionAt(const InformationMap& map, const RegressionLocation&
   }
   const double radius = options.sampling.max_radius() + options.gain.neighborhood_radius +
                         options.gain.surface_search_radius + map.resolution();
-  const LocalInformation local = LocalInformation::Gather(map, location.camera, radius);
+  LocalInformation local = LocalInformation::Gather(map, location.camera, radius);
+  local.SetLayer(options.gain.layer);
   const SamplingOptions dense_sampling = CirclesWithStep(options.sampling, options.dense_step);
   const SampleGrid dense = EvaluateSampleGrid(local, location.camera, location.motion_yaw,
                                               location.ground_height, dense_sampling, options.gain);
@@ -251,7 +257,7 @@ StatusOr<RegressionEvalResult> RunRegressionEval(const Config& config, std::uint
   observer.on_planning_cycle = [&](const ClosedLoopView& view) -> Status {
     while (next < options->distances.size() && view.distance >= options->distances[next]) {
       RegressionLocation loc;
-      loc.name = "E" + std::to_string(next + 1);
+      loc.name = std::string("E").append(std::to_string(next + 1));
       loc.distance = options->distances[next];
       loc.camera = view.camera_pose.translation();
       loc.motion_yaw = YawOf(view.base_pose.linear().col(0));

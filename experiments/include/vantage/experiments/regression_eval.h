@@ -42,11 +42,11 @@ struct RegressionEvalOptions {
   double dense_step = 0.01;  // [rad]
   PolynomialFitMethod fit = PolynomialFitMethod::kScaledQr;
   SamplingOptions sampling;  // circles and half-range A (sampling.* keys)
-  GainOptions gain;          // d_n, κ (gain.* keys; normalisation as described above)
+  GainOptions gain;          // d_n, κ, layer (gain.* keys; normalisation as described above)
   bool IsValid(std::string* error) const;
 };
 
-// Reads regression.*, sampling.*, gain.d_n, gain.motion_penalty and polynomial.fit; errors
+// Reads regression.*, sampling.*, gain.d_n, gain.motion_penalty, gain.layer and polynomial.fit; errors
 // name the key and where it was set.
 StatusOr<RegressionEvalOptions> ReadRegressionEvalOptions(const Config& config);
 
