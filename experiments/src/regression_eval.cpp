@@ -144,50 +144,47 @@ Status EvaluateRegressionAt(const InformationMap& map, const RegressionLocation&
       !std::isfinite(location.ground_height)) {
     return Status::InvalidArgument(location.name + ": non-finite location");
   }
-  const double radius = options.sampling.max_radius() + options.gain.neighborhood_radius +
-                        options.gain.surface_search_radius + map.resolution();
-  LocalInformation local = LocalInformation::Gather(map, location.camera, radius);
-  local.SetLayer(options.gain.layer);
-  const SamplingOptions dense_sampling = CirclesWithStep(options.sampling, options.dense_step);
-  const SampleGrid dense = EvaluateSampleGrid(local, location.camera, location.motion_yaw,
-                                              location.ground_height, dense_sampling, options.gain);
   std::vector<int> circles;
   if (options.all_circles) {
     for (int i = 0; i < options.sampling.num_circles(); ++i) circles.push_back(i);
   } else {
     circles.push_back(options.sampling.num_anchor_points / 2);
   }
-  for (double interval_deg : options.intervals_deg) {
-    const SamplingOptions sample_sampling =
-        CirclesWithStep(options.sampling, interval_deg * kDegToRad);
-    const SampleGrid samples =
+  for (int circle : circles) {
+    // One circle at a time: the sampling of that circle only.
+    SamplingOptions one = options.sampling;
+    one.min_radius = options.sampling.Radius(circle);
+    one.num_anchor_points = 0;
+    const double radius = one.min_radius + options.gain.neighborhood_radius +
+                          options.gain.surface_search_radius + map.resolution();
+    LocalInformation local = LocalInformation::OnDemand(map, location.camera, radius);
+    local.SetLayer(options.gain.layer);
+    const SampleGrid dense =
         EvaluateSampleGrid(local, location.camera, location.motion_yaw, location.ground_height,
-                           sample_sampling, options.gain);
-    const double half_range = sample_sampling.max_angle();
-    for (int circle : circles) {
-      // Normalise by the largest dense information sum on this circle.
-      double max_info = 0.0;
-      for (int j = 0; j < dense.points_per_circle; ++j) {
-        max_info =
-            std::max(max_info, dense.information[static_cast<size_t>(dense.Index(circle, j))]);
-      }
-      if (!(max_info > 0.0)) {
-        return Status::FailedPrecondition(
-            location.name + ": no information on the circle of radius " +
-            FormatDouble(dense.radii[static_cast<size_t>(circle)]) + " m (empty map there)");
-      }
-      const double scale = 1.0 / max_info;
+                           CirclesWithStep(one, options.dense_step), options.gain);
+    // Normalise by the largest dense information sum on this circle.
+    const double max_info = dense.MaxInformation();
+    if (!(max_info > 0.0)) {
+      return Status::FailedPrecondition(location.name +
+                                        ": no information on the circle of radius " +
+                                        FormatDouble(one.min_radius) + " m (empty map there)");
+    }
+    const double scale = 1.0 / max_info;
+    for (double interval_deg : options.intervals_deg) {
+      const SamplingOptions sample_sampling = CirclesWithStep(one, interval_deg * kDegToRad);
+      const SampleGrid samples =
+          EvaluateSampleGrid(local, location.camera, location.motion_yaw, location.ground_height,
+                             sample_sampling, options.gain);
+      const double half_range = sample_sampling.max_angle();
       std::vector<double> dense_theta, dense_gain;  // dense points within ±half_range
       for (int j = 0; j < dense.points_per_circle; ++j) {
         const double theta = dense.angles[static_cast<size_t>(j)];
         if (std::abs(theta) > half_range + kCountSlack) continue;
         dense_theta.push_back(theta);
-        dense_gain.push_back(scale * dense.gains[static_cast<size_t>(dense.Index(circle, j))]);
+        dense_gain.push_back(scale * dense.gains[static_cast<size_t>(j)]);
       }
       std::vector<double> sample_gain;
-      for (int j = 0; j < samples.points_per_circle; ++j) {
-        sample_gain.push_back(scale * samples.gains[static_cast<size_t>(samples.Index(circle, j))]);
-      }
+      for (double g : samples.gains) sample_gain.push_back(scale * g);
       const size_t best_dense = static_cast<size_t>(
           std::max_element(dense_gain.begin(), dense_gain.end()) - dense_gain.begin());
       const size_t best_sample = static_cast<size_t>(
@@ -214,7 +211,7 @@ Status EvaluateRegressionAt(const InformationMap& map, const RegressionLocation&
         RegressionRow row;
         row.location = location.name;
         row.distance_m = location.distance;
-        row.circle_radius = dense.radii[static_cast<size_t>(circle)];
+        row.circle_radius = one.min_radius;
         row.degree = degree;
         row.interval_deg = interval_deg;
         row.theta_best = dense_theta[best_dense];

@@ -13,19 +13,25 @@
 namespace vantage {
 namespace {
 
-// Flat ground covered uniformly with points (spacing 0.1 m) out to `disk_radius` around the
-// origin: the information sum S(θ) along a circle around a camera above the origin is the
-// same in every direction (up to the voxel lattice), so the gain is the tent
-// g(θ) = S·(1 − |θ|/π) of Eq. 12 with κ = 1: argmax θ = 0, g(±π/2) = g(0)/2.
+// Flat ground covered uniformly with points (4 per 0.1 m voxel) out to `disk_radius` around
+// the origin: the information sum S(θ) along a circle around a camera above the origin is the
+// same in every direction (up to the voxel lattice; a wide neighbourhood d_n keeps that wobble
+// small), so the gain is the tent g(θ) = S·(1 − |θ|/π) of Eq. 12 with κ = 1: argmax θ ≈ 0,
+// g(±π/2) ≈ g(0)/2.
+constexpr double kResolution = 0.1;
+constexpr double kNeighbourhood = 1.5;
+
 InformationMap UniformDiskMap(double disk_radius) {
-  StatusOr<InformationMap> map = InformationMap::Create(InformationMapOptions{});
+  InformationMapOptions options;
+  options.resolution = kResolution;
+  StatusOr<InformationMap> map = InformationMap::Create(options);
   EXPECT_TRUE(map.ok());
-  constexpr double kSpacing = 0.1;
+  constexpr double kSpacing = 0.05;
   PointId id = 0;
   const int n = static_cast<int>(disk_radius / kSpacing);
   for (int i = -n; i <= n; ++i) {
     for (int j = -n; j <= n; ++j) {
-      const Eigen::Vector3d p(i * kSpacing + 0.05, j * kSpacing + 0.05, 0.05);
+      const Eigen::Vector3d p(i * kSpacing + 0.025, j * kSpacing + 0.025, 0.05);
       if (p.head<2>().norm() > disk_radius) continue;
       EXPECT_TRUE(map->Insert(id++, p).ok());
     }
@@ -41,6 +47,13 @@ RegressionEvalOptions DefaultOptions() {
   return *o;
 }
 
+RegressionEvalOptions WideNeighbourhood() {
+  RegressionEvalOptions o = DefaultOptions();
+  o.gain.neighborhood_radius = kNeighbourhood;
+  o.gain.surface_search_radius = kResolution;
+  return o;
+}
+
 RegressionLocation Origin() {
   RegressionLocation loc;
   loc.name = "E1";
@@ -49,6 +62,29 @@ RegressionLocation Origin() {
   loc.motion_yaw = 0.4;
   loc.ground_height = 0.0;
   return loc;
+}
+
+// Independent Eq. 12 on the dense grid: direct map queries (no LocalInformation), the landing
+// point on the voxel layer's centre height.
+double BruteForceArgmax(const InformationMap& map, const RegressionLocation& loc, double radius,
+                        double half_range, double step) {
+  double best = -1.0, best_theta = 0.0;
+  const int k = static_cast<int>(std::floor(std::numbers::pi / step + 1e-9));
+  for (int j = -k; j <= k; ++j) {
+    const double theta = j * step;
+    if (std::abs(theta) > half_range + 1e-9) continue;
+    const Eigen::Vector3d p(loc.camera.x() + radius * std::cos(loc.motion_yaw + theta),
+                            loc.camera.y() + radius * std::sin(loc.motion_yaw + theta), 0.05);
+    double s = 0.0;
+    map.ForEachVoxelWithin(p, kNeighbourhood,
+                           [&](const VoxelView& v) { s += map.Weighted(loc.camera, v); });
+    const double g = s * (1.0 - std::abs(theta) / std::numbers::pi);
+    if (g > best) {
+      best = g;
+      best_theta = theta;
+    }
+  }
+  return best_theta;
 }
 
 TEST(RegressionEval, DefaultsAreTheIssueGrid) {
@@ -61,8 +97,8 @@ TEST(RegressionEval, DefaultsAreTheIssueGrid) {
 }
 
 TEST(RegressionEval, TentGainHasItsArgmaxAtZeroAndHighDegreesFindIt) {
-  const InformationMap map = UniformDiskMap(8.0);
-  const RegressionEvalOptions o = DefaultOptions();
+  const InformationMap map = UniformDiskMap(7.0);
+  const RegressionEvalOptions o = WideNeighbourhood();
   std::vector<RegressionRow> rows;
   std::vector<RegressionCurveRow> curves;
   ASSERT_TRUE(EvaluateRegressionAt(map, Origin(), o, &rows, &curves).ok());
@@ -71,15 +107,18 @@ TEST(RegressionEval, TentGainHasItsArgmaxAtZeroAndHighDegreesFindIt) {
   for (const RegressionRow& r : rows) {
     EXPECT_EQ(r.location, "E1");
     EXPECT_DOUBLE_EQ(r.circle_radius, middle_radius);
-    // The dense argmax of the tent is θ = 0 (within one lattice wobble of the voxel grid).
-    EXPECT_LE(std::abs(r.theta_best), 0.05) << "degree " << r.degree;
-    EXPECT_GE(r.gain_rmse_dense, 0.0);
+    // θ_best is the dense argmax of Eq. 12 (checked by direct map queries), near the tent's 0.
+    const double step = r.interval_deg * std::numbers::pi / 180.0;
+    const double half = std::floor(std::numbers::pi / step + 1e-9) * step;
+    EXPECT_NEAR(r.theta_best, BruteForceArgmax(map, Origin(), middle_radius, half, o.dense_step),
+                1e-9);
+    EXPECT_LE(std::abs(r.theta_best), 0.1) << "degree " << r.degree;
     EXPECT_GE(r.gain_max_err_dense, r.gain_rmse_dense);
     EXPECT_DOUBLE_EQ(r.theta_err, std::abs(WrapAngle(r.theta_best - r.theta_poly)));
     if (r.degree >= 6)
-      EXPECT_LE(r.theta_err, 0.2) << "degree " << r.degree << " Δθ " << r.interval_deg;
+      EXPECT_LE(r.theta_err, 0.15) << "degree " << r.degree << " Δθ " << r.interval_deg;
   }
-  // Higher degree fits the tent better over the dense grid (same interval).
+  // A higher degree fits the tent better over the dense grid (same interval).
   auto rmse = [&](int degree, double interval) {
     for (const RegressionRow& r : rows) {
       if (r.degree == degree && r.interval_deg == interval) return r.gain_rmse_dense;
@@ -87,17 +126,20 @@ TEST(RegressionEval, TentGainHasItsArgmaxAtZeroAndHighDegreesFindIt) {
     return -1.0;
   };
   EXPECT_LT(rmse(8, 11.46), rmse(2, 11.46));
-  // The dense curve is the tent, normalised: g(0) ≈ 1, g(±π/2) ≈ 1/2.
+  // The dense curve is the tent, normalised: g(θ) ≈ 1 − |θ|/π.
+  int checked = 0;
   for (const RegressionCurveRow& c : curves) {
     if (c.degree != 6 || c.interval_deg != 20) continue;
-    EXPECT_NEAR(c.gain_dense, 1.0 - std::abs(c.theta) / std::numbers::pi, 0.08)
+    EXPECT_NEAR(c.gain_dense, 1.0 - std::abs(c.theta) / std::numbers::pi, 0.05)
         << "θ = " << c.theta;
+    ++checked;
   }
+  EXPECT_GT(checked, 600);
 }
 
 TEST(RegressionEval, AllCirclesGiveOneRowPerCircle) {
-  const InformationMap map = UniformDiskMap(8.0);
-  RegressionEvalOptions o = DefaultOptions();
+  const InformationMap map = UniformDiskMap(7.0);
+  RegressionEvalOptions o = WideNeighbourhood();
   o.all_circles = true;
   o.degrees = {6};
   o.intervals_deg = {20};
@@ -116,8 +158,8 @@ TEST(RegressionEval, EmptyMapIsAnErrorNotANaN) {
 }
 
 TEST(RegressionEval, CsvHasTheIssueColumnsAndOneLinePerRow) {
-  const InformationMap map = UniformDiskMap(8.0);
-  const RegressionEvalOptions o = DefaultOptions();
+  const InformationMap map = UniformDiskMap(7.0);
+  const RegressionEvalOptions o = WideNeighbourhood();
   std::vector<RegressionRow> rows;
   std::vector<RegressionCurveRow> curves;
   ASSERT_TRUE(EvaluateRegressionAt(map, Origin(), o, &rows, &curves).ok());
