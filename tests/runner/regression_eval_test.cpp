@@ -115,8 +115,9 @@ TEST(RegressionEval, TentGainHasItsArgmaxAtZeroAndHighDegreesFindIt) {
     EXPECT_LE(std::abs(r.theta_best), 0.1) << "degree " << r.degree;
     EXPECT_GE(r.gain_max_err_dense, r.gain_rmse_dense);
     EXPECT_DOUBLE_EQ(r.theta_err, std::abs(WrapAngle(r.theta_best - r.theta_poly)));
-    if (r.degree >= 6)
+    if (r.degree >= 6) {
       EXPECT_LE(r.theta_err, 0.15) << "degree " << r.degree << " Δθ " << r.interval_deg;
+    }
   }
   // A higher degree fits the tent better over the dense grid (same interval).
   auto rmse = [&](int degree, double interval) {
