@@ -12,6 +12,9 @@ namespace vantage {
 namespace fs = std::filesystem;
 namespace {
 
+// APE on the 6 m line is millimetres: print 0.1 mm.
+constexpr int kApeDecimals = 4;
+
 const std::vector<std::string>& LayerNames() {
   static const std::vector<std::string> names = {"fisher", "distribution", "weighted"};
   return names;
@@ -137,6 +140,7 @@ StatusOr<MapEvalResult> RunMapEval(const Config& config, const MapEvalOptions& o
   t.metrics = {"ape_mean", "ape_rmse"};
   t.metric_labels = {"APE mean (m)", "APE RMSE (m)"};
   t.group_order = *layers;
+  t.precision = kApeDecimals;
   result.table = RenderTable(result.records, t);
   return result;
 }
