@@ -37,7 +37,7 @@ const std::vector<Layout>& Layouts() {
        {"ape_max", "ape_mean", "ape_min", "ape_rmse"},
        {"Max (m)", "Mean (m)", "Min (m)", "RMSE (m)"}, false},
       {"offset", "APE RMSE per planner and Sim1 offset (paper Fig. 10 data)",
-       {"planner.name", "experiment.sim1_offset"}, {"ape_rmse"}, {"RMSE (m)"}, false},
+       {"planner.name", "experiment.offset"}, {"ape_rmse"}, {"RMSE (m)"}, false},
       {"ablation", "solver x degree: APE, planning time, objective, iterations",
        {"solver.name", "polynomial.degree"},
        {"ape_rmse", "planning_time_mean_ms", "objective_mean", "solver_iterations_mean"},
