@@ -1,0 +1,429 @@
+"""Loading vantage results and drawing the paper's figures (shared by the notebooks).
+
+Inputs are the runner's files (see experiments/include/vantage/experiments/results.h):
+``<dir>/runs/<id>.json`` run records and ``<dir>/artifacts/<id>/`` per-run artifacts
+(estimate_tum.txt, ground_truth_tum.txt, gimbal.csv, planning.csv, config.yaml).
+
+Every figure function returns the PNG path it wrote, or ``None`` (after printing why) when its
+input is missing, so a notebook on a partial results folder skips a figure instead of failing.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless: notebooks run under nbconvert in CI
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+# The paper's planner order (Table II) and a fixed colour per planner across all figures.
+PLANNER_ORDER = ["pas", "usv", "mst", "rsdt", "iglov"]
+PLANNER_COLORS = {"pas": "tab:gray", "usv": "tab:orange", "mst": "tab:green",
+                  "rsdt": "tab:blue", "iglov": "tab:red"}
+LAYER_ORDER = ["fisher", "distribution", "weighted"]
+# Student-t 97.5% quantiles for 95% confidence intervals, by degrees of freedom (1..30).
+_T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+         2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+         2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+_Z975 = 1.960  # normal quantile used beyond 30 degrees of freedom
+FIG_DPI = 120
+
+
+def results_dir(default: str = "../results") -> Path:
+    """The input folder: $VANTAGE_RESULTS or ``default``."""
+    return Path(os.environ.get("VANTAGE_RESULTS", default))
+
+
+def figures_dir(default: str = "../results/figures") -> Path:
+    """The output folder: $VANTAGE_FIGURES or ``default`` (created)."""
+    out = Path(os.environ.get("VANTAGE_FIGURES", default))
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+def skip(what: str, path) -> None:
+    print(f"SKIP {what}: input {path} not found (generate it first, see docs/reproduction.md)")
+
+
+def t975(dof: int) -> float:
+    if dof < 1:
+        return float("nan")
+    return _T975[dof - 1] if dof <= len(_T975) else _Z975
+
+
+def mean_ci(values) -> tuple[float, float, int]:
+    """Mean and the half-width of its 95% Student-t confidence interval (nan for n < 2)."""
+    v = np.asarray([x for x in values if x is not None and np.isfinite(x)], dtype=float)
+    n = len(v)
+    if n == 0:
+        return float("nan"), float("nan"), 0
+    if n == 1:
+        return float(v[0]), float("nan"), 1
+    return float(v.mean()), float(t975(n - 1) * v.std(ddof=1) / math.sqrt(n)), n
+
+
+def load_runs(*dirs) -> pd.DataFrame:
+    """All run records under ``<dir>/runs/*.json`` as one row each.
+
+    Columns: run_id, seed, outcome, message, dir, every params key (strings, as stored; known
+    numeric keys converted), every metric, failure_{time,x,y,z}. Empty frame if nothing found.
+    """
+    rows = []
+    for d in dirs:
+        d = Path(d)
+        for f in sorted((d / "runs").glob("*.json")):
+            with open(f) as fh:
+                r = json.load(fh)
+            row = {"run_id": r.get("run_id", f.stem), "seed": r.get("seed"),
+                   "outcome": r.get("outcome", "error"), "message": r.get("message", ""),
+                   "dir": str(d)}
+            row.update(r.get("params", {}))
+            row.update(r.get("metrics", {}) or {})
+            for k, v in (r.get("failure") or {}).items():
+                row["failure_" + k] = v
+            rows.append(row)
+    df = pd.DataFrame(rows)
+    for key in ("experiment.offset", "polynomial.degree", "seed"):
+        if key in df:
+            df[key] = pd.to_numeric(df[key], errors="coerce")
+    return df
+
+
+def ordered(names, order):
+    names = list(dict.fromkeys(names))
+    return [n for n in order if n in names] + sorted(n for n in names if n not in order)
+
+
+def read_tum(path) -> np.ndarray:
+    """TUM trajectory: rows time x y z qx qy qz qw."""
+    return np.loadtxt(path, comments="#", ndmin=2)
+
+
+def artifact(d, run_id, name) -> Path:
+    return Path(d) / "artifacts" / run_id / name
+
+
+def savefig(fig, out: Path, name: str) -> Path:
+    path = out / name
+    fig.tight_layout()
+    fig.savefig(path, dpi=FIG_DPI)
+    plt.close(fig)
+    print(f"wrote {path}")
+    return path
+
+
+# ---------------------------------------------------------------------------------------------
+# Fig. 6: information-map layers (vantage map-stats --export-dir DIR → CSV x,y,z,count,...)
+# ---------------------------------------------------------------------------------------------
+def find_layer_csv(export_dir: Path):
+    if not export_dir.is_dir():
+        return None
+    for f in sorted(export_dir.glob("*.csv")):
+        with open(f) as fh:
+            header = fh.readline().strip().split(",")
+        if all(c in header for c in ["x", "y"] + LAYER_ORDER):
+            return f
+    return None
+
+
+def fig_map_layers(export_dir, out: Path):
+    csv = find_layer_csv(Path(export_dir))
+    if csv is None:
+        skip("Fig. 6 (map layers)", Path(export_dir) / "*.csv with x,y,fisher,distribution,weighted")
+        return None
+    df = pd.read_csv(csv)
+    # Top view: several voxels share (x, y) at different heights; show the column maximum.
+    top = df.groupby(["x", "y"], as_index=False)[LAYER_ORDER].max()
+    xs, ys = np.sort(top.x.unique()), np.sort(top.y.unique())
+    ix, iy = np.searchsorted(xs, top.x), np.searchsorted(ys, top.y)
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
+    for ax, layer in zip(axes, LAYER_ORDER):
+        grid = np.full((len(ys), len(xs)), np.nan)
+        grid[iy, ix] = top[layer].to_numpy()
+        im = ax.imshow(grid, origin="lower", cmap="viridis", aspect="equal",
+                       extent=[xs[0], xs[-1], ys[0], ys[-1]])
+        ax.set_title(f"{layer} (column max)")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        fig.colorbar(im, ax=ax, shrink=0.8)
+    fig.suptitle(f"Information map layers, top view ({len(df)} voxels, {csv.name})")
+    return savefig(fig, out, "fig6_map_layers.png")
+
+
+# ---------------------------------------------------------------------------------------------
+# Fig. 7: mapping evaluation (vantage map-eval: records over gain.layer, landing_points.csv)
+# ---------------------------------------------------------------------------------------------
+def fig_landing_points(d, out: Path):
+    csv = Path(d) / "landing_points.csv"
+    if not csv.is_file():
+        skip("Fig. 7 (landing points)", csv)
+        return None
+    df = pd.read_csv(csv)
+    layers = ordered(df.layer.unique(), LAYER_ORDER)
+    fig, axes = plt.subplots(1, len(layers), figsize=(4.5 * len(layers), 4), squeeze=False,
+                             sharex=True, sharey=True)
+    for ax, layer in zip(axes[0], layers):
+        sub = df[df.layer == layer]
+        ax.scatter(sub.x, sub.y, s=4, c=sub.time, cmap="plasma")
+        ax.axhline(0.0, color="k", lw=0.8, ls="--")  # grass (y > 0) | textureless (y < 0)
+        ax.set_title(f"{layer}: {len(sub)} landing points, {sub.seed.nunique()} seeds")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+    fig.suptitle("Mapping evaluation: where the camera looks (colour: time)")
+    return savefig(fig, out, "fig7_landing_points.png")
+
+
+def fig_mapping_ape(d, out: Path):
+    """APE bars per information-map layer (map-eval records), else per planner (vantage run)."""
+    runs = load_runs(d)
+    if runs.empty:
+        skip("Fig. 7 (APE per map layer)", Path(d) / "runs/*.json")
+        return None
+    key = "gain.layer" if "gain.layer" in runs else "planner.name"
+    groups = ordered(runs[key].unique(), LAYER_ORDER if key == "gain.layer" else PLANNER_ORDER)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for i, g in enumerate(groups):
+        sub = runs[runs[key] == g]
+        ok = sub[sub.outcome == "ok"]
+        m, ci, n = mean_ci(ok.get("ape_rmse", pd.Series(dtype=float)))
+        ax.bar(i, 0 if np.isnan(m) else m, yerr=0 if np.isnan(ci) else ci, capsize=4,
+               color=PLANNER_COLORS.get(g, "tab:blue"))
+        ax.annotate(f"ok {n}/{len(sub)}", (i, 0), ha="center", va="bottom", fontsize=8,
+                    xytext=(0, 2), textcoords="offset points")
+    ax.set_xticks(range(len(groups)), groups)
+    ax.set_ylabel("APE RMSE [m] (ok runs, mean ± 95% CI)")
+    ax.set_title(f"Mapping evaluation: APE per {key}")
+    return savefig(fig, out, "fig7_mapping_ape.png")
+
+
+# ---------------------------------------------------------------------------------------------
+# Fig. 8/9: regression accuracy (vantage regression-eval → regression.csv, regression_curves.csv)
+# ---------------------------------------------------------------------------------------------
+def fig_regression_curves(d, out: Path):
+    csv = Path(d) / "regression_curves.csv"
+    if not csv.is_file():
+        skip("Fig. 8 (sampled gains and fitted curves)", csv)
+        return None
+    df = pd.read_csv(csv)
+    locations = list(dict.fromkeys(df.location))
+    fig, axes = plt.subplots(1, len(locations), figsize=(4.5 * len(locations), 3.8),
+                             squeeze=False)
+    for ax, loc in zip(axes[0], locations):
+        sub = df[df.location == loc]
+        first = sub[(sub.degree == sub.degree.iloc[0]) & (sub.interval_deg == sub.interval_deg.iloc[0])]
+        ax.plot(first.theta, first.gain_dense, "k-", lw=2, label="dense gain")
+        for (deg, interval), g in sub.groupby(["degree", "interval_deg"]):
+            ax.plot(g.theta, g.gain_poly, lw=1, label=f"poly n={deg}, {interval}°")
+        ax.set_title(str(loc))
+        ax.set_xlabel("θ [rad]")
+        ax.set_ylabel("normalised gain")
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle("Gain on the sampling circle and its polynomial fits")
+    return savefig(fig, out, "fig8_regression_curves.png")
+
+
+def fig_regression_error(d, out: Path):
+    csv = Path(d) / "regression.csv"
+    if not csv.is_file():
+        skip("Fig. 9 (θ_err per location and degree)", csv)
+        return None
+    df = pd.read_csv(csv)
+    pivot = df.groupby(["location", "degree"]).theta_err.max().unstack("degree")
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    pivot.plot.bar(ax=axes[0])
+    axes[0].axhline(0.133, color="k", ls="--", lw=1, label="paper: 0.133 rad")
+    axes[0].set_ylabel("θ_err [rad] (max over intervals)")
+    axes[0].set_title("Optimum error of the polynomial model")
+    axes[0].legend(fontsize=7, title="degree")
+    rmse = df.groupby("degree")[["gain_rmse_samples", "gain_rmse_dense"]].mean()
+    rmse.plot(ax=axes[1], marker="o")
+    axes[1].set_ylabel("gain RMSE (mean over locations)")
+    axes[1].set_title("Fit error vs polynomial degree")
+    return savefig(fig, out, "fig9_regression_error.png")
+
+
+# ---------------------------------------------------------------------------------------------
+# Fig. 10: Sim1 APE vs offset per planner (sweep over experiment.offset)
+# ---------------------------------------------------------------------------------------------
+def fig_sim1_ape_vs_offset(d, out: Path):
+    runs = load_runs(d)
+    if runs.empty or "experiment.offset" not in runs:
+        skip("Fig. 10 (APE vs offset)", Path(d) / "runs/*.json with params experiment.offset")
+        return None
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    planners = ordered(runs["planner.name"].unique(), PLANNER_ORDER)
+    for p in planners:
+        sub = runs[runs["planner.name"] == p]
+        offs = np.sort(sub["experiment.offset"].unique())
+        means, cis, fails = [], [], []
+        for o in offs:
+            at = sub[sub["experiment.offset"] == o]
+            m, ci, _ = mean_ci(at[at.outcome == "ok"].get("ape_rmse", pd.Series(dtype=float)))
+            means.append(m)
+            cis.append(0 if np.isnan(ci) else ci)
+            fails.append(int((at.outcome != "ok").sum()))
+        c = PLANNER_COLORS.get(p)
+        ax.errorbar(offs, means, yerr=cis, marker="o", capsize=3, color=c, label=p)
+        for o, m, nf in zip(offs, means, fails):
+            if nf:  # failure marker on the x axis (no APE for lost runs)
+                ax.plot(o, 0 if np.isnan(m) else m, "x", color=c, ms=12, mew=2)
+                ax.annotate(f"{nf}✗", (o, 0 if np.isnan(m) else m), color=c, fontsize=8,
+                            xytext=(4, 4), textcoords="offset points")
+    ax.set_xlabel("trajectory offset Δ [m]")
+    ax.set_ylabel("APE RMSE [m] (ok runs, mean ± 95% CI)")
+    ax.set_title("Sim1: APE vs offset (× = runs that lost tracking)")
+    ax.legend()
+    return savefig(fig, out, "fig10_sim1_ape_vs_offset.png")
+
+
+def fig_trajectories(d, out: Path, name="fig10_trajectories.png", title="trajectories"):
+    runs = load_runs(d)
+    if runs.empty:
+        skip(f"{title} (estimated vs ground truth)", Path(d) / "runs")
+        return None
+    picked = []
+    for p in ordered(runs["planner.name"].unique(), PLANNER_ORDER):
+        sub = runs[runs["planner.name"] == p].sort_values("run_id")
+        if "experiment.offset" in sub and sub["experiment.offset"].notna().any():
+            # the most negative offset is the hardest case of Sim1
+            sub = sub[sub["experiment.offset"] == sub["experiment.offset"].min()]
+        for _, r in sub.iterrows():
+            if artifact(r.dir, r.run_id, "estimate_tum.txt").is_file():
+                picked.append(r)
+                break
+    if not picked:
+        skip(f"{title} (estimated vs ground truth)", Path(d) / "artifacts/*/estimate_tum.txt")
+        return None
+    fig, axes = plt.subplots(1, len(picked), figsize=(4 * len(picked), 4), squeeze=False)
+    for ax, r in zip(axes[0], picked):
+        gt = read_tum(artifact(r.dir, r.run_id, "ground_truth_tum.txt"))
+        est = read_tum(artifact(r.dir, r.run_id, "estimate_tum.txt"))
+        ax.plot(gt[:, 1], gt[:, 2], "k-", lw=1.5, label="ground truth")
+        if len(est):
+            ax.plot(est[:, 1], est[:, 2], "-", color=PLANNER_COLORS.get(r["planner.name"]),
+                    lw=1, label="estimate")
+        if r.outcome != "ok" and pd.notna(r.get("failure_x", np.nan)):
+            ax.plot(r.failure_x, r.failure_y, "kx", ms=12, mew=2, label="tracking lost")
+        off = r.get("experiment.offset", np.nan)
+        ax.set_title(f"{r['planner.name']} ({r.outcome})" + ("" if pd.isna(off) else f" Δ={off}"))
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("x [m]")
+    axes[0][0].set_ylabel("y [m]")
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle(f"Estimated vs ground-truth {title}")
+    return savefig(fig, out, name)
+
+
+# ---------------------------------------------------------------------------------------------
+# Fig. 11: gimbal yaw vs distance travelled per planner (artifacts/<id>/gimbal.csv)
+# ---------------------------------------------------------------------------------------------
+def fig_gimbal_yaw(d, out: Path):
+    runs = load_runs(d)
+    curves = []
+    if not runs.empty:
+        for p in ordered(runs["planner.name"].unique(), PLANNER_ORDER):
+            sub = runs[runs["planner.name"] == p].sort_values(["seed", "run_id"])
+            for _, r in sub.iterrows():
+                f = artifact(r.dir, r.run_id, "gimbal.csv")
+                if f.is_file():
+                    curves.append((p, r, pd.read_csv(f)))
+                    break
+    if not curves:
+        skip("Fig. 11 (gimbal yaw)", Path(d) / "artifacts/*/gimbal.csv")
+        return None
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for p, r, g in curves:
+        mean_abs = float(np.mean(np.abs(g["yaw"])))
+        ax.plot(g["distance"], g["yaw"], color=PLANNER_COLORS.get(p), lw=1,
+                label=f"{p} (seed {r.seed}, mean |yaw| {mean_abs:.2f} rad)")
+    ax.axhline(0.5, color="k", ls=":", lw=0.8)
+    ax.axhline(-0.5, color="k", ls=":", lw=0.8)
+    ax.set_xlabel("distance travelled [m]")
+    ax.set_ylabel("gimbal yaw (encoder) [rad]")
+    ax.set_title("Gimbal yaw vs distance (dotted: ±0.5 rad)")
+    ax.legend(fontsize=7)
+    return savefig(fig, out, "fig11_gimbal_yaw.png")
+
+
+# ---------------------------------------------------------------------------------------------
+# Fig. 12: planning time vs map size (Google Benchmark JSON of vantage_planning_bench)
+# ---------------------------------------------------------------------------------------------
+_TIME_TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
+
+
+def load_planning_bench(path) -> pd.DataFrame:
+    """Rows planner, voxels, cpu_ms from names like 'iglov-gd/voxels:10000' (aggregates skipped)."""
+    with open(path) as fh:
+        data = json.load(fh)
+    rows = []
+    for b in data.get("benchmarks", []):
+        if b.get("run_type") == "aggregate" or b.get("error_occurred"):
+            continue
+        name = b.get("run_name", b["name"])
+        if "/voxels:" not in name:
+            continue
+        planner, _, n = name.partition("/voxels:")
+        rows.append({"planner": planner, "voxels": float(b.get("voxels", n)),
+                     "cpu_ms": b["cpu_time"] * _TIME_TO_MS[b.get("time_unit", "ns")]})
+    return pd.DataFrame(rows)
+
+
+def fig_planning_time(bench_json, out: Path):
+    p = Path(bench_json)
+    if not p.is_file():
+        skip("Fig. 12 (planning time vs map size)", p)
+        return None
+    df = load_planning_bench(p)
+    if df.empty:
+        skip("Fig. 12 (planning time vs map size)", f"{p} (no '<planner>/voxels:N' benchmarks)")
+        return None
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for planner in ordered(df.planner.unique(), PLANNER_ORDER):
+        sub = df[df.planner == planner].groupby("voxels").cpu_ms.mean()
+        base = planner.split("-")[0]
+        ax.loglog(sub.index, sub.values, marker="o", color=PLANNER_COLORS.get(base),
+                  ls="-" if planner == base or planner.endswith("-gd") else "--", label=planner)
+    ax.set_xlabel("occupied voxels in the map")
+    ax.set_ylabel("CPU time per planning cycle [ms]")
+    ax.set_title("Planning time vs map size")
+    ax.legend(fontsize=8)
+    return savefig(fig, out, "fig12_planning_time.png")
+
+
+# ---------------------------------------------------------------------------------------------
+# Ablation: solver x polynomial degree (sweep configs/sweeps/solver_degree.yaml)
+# ---------------------------------------------------------------------------------------------
+def fig_ablation(d, out: Path):
+    runs = load_runs(d)
+    if runs.empty or "solver.name" not in runs or "polynomial.degree" not in runs:
+        skip("ablation heat maps", Path(d) / "runs/*.json with params solver.name, polynomial.degree")
+        return None
+    ok = runs[runs.outcome == "ok"]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for ax, metric, label in [(axes[0], "ape_rmse", "APE RMSE [m]"),
+                              (axes[1], "planning_time_mean_ms", "planning time [ms]")]:
+        grid = ok.pivot_table(index="solver.name", columns="polynomial.degree", values=metric,
+                              aggfunc="mean") if metric in ok else pd.DataFrame()
+        total = runs.pivot_table(index="solver.name", columns="polynomial.degree",
+                                 values="run_id", aggfunc="count")
+        grid = grid.reindex(index=total.index, columns=total.columns)
+        im = ax.imshow(grid.to_numpy(dtype=float), cmap="magma_r", aspect="auto")
+        ax.set_xticks(range(len(grid.columns)), [str(int(c)) for c in grid.columns])
+        ax.set_yticks(range(len(grid.index)), grid.index)
+        for i, s in enumerate(grid.index):
+            for j, deg in enumerate(grid.columns):
+                v = grid.loc[s, deg]
+                n_ok = int(((ok["solver.name"] == s) & (ok["polynomial.degree"] == deg)).sum())
+                txt = "lost" if pd.isna(v) else f"{v:.3g}"
+                ax.text(j, i, f"{txt}\n{n_ok}/{int(total.loc[s, deg])} ok", ha="center",
+                        va="center", fontsize=8, color="tab:cyan")
+        ax.set_xlabel("polynomial degree n")
+        ax.set_title(f"{label} (mean over ok runs)")
+        fig.colorbar(im, ax=ax, shrink=0.8)
+    fig.suptitle("IGLOV ablation: solver × polynomial degree")
+    return savefig(fig, out, "ablation_solver_degree.png")
