@@ -27,7 +27,7 @@ vantage_add_test(vantage_common_tests
   SOURCES common/status_test.cpp optim/cost_graph_test.cpp
   LIBS vantage::core)
 
-foreach(module map metrics planning solvers experiments runner)
+foreach(module map metrics planning solvers experiments runner notebooks)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
