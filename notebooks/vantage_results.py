@@ -322,12 +322,15 @@ def fig_trajectories(d, out: Path, name="fig10_trajectories.png", title="traject
 # ---------------------------------------------------------------------------------------------
 # Fig. 11: gimbal yaw vs distance travelled per planner (artifacts/<id>/gimbal.csv)
 # ---------------------------------------------------------------------------------------------
-def fig_gimbal_yaw(d, out: Path):
+def fig_gimbal_yaw(d, out: Path, name="fig11_gimbal_yaw.png"):
+    """One run per planner; on an offset sweep (Sim1) at the most negative offset, as the paper."""
     runs = load_runs(d)
     curves = []
     if not runs.empty:
         for p in ordered(runs["planner.name"].unique(), PLANNER_ORDER):
             sub = runs[runs["planner.name"] == p].sort_values(["seed", "run_id"])
+            if "experiment.offset" in sub and sub["experiment.offset"].notna().any():
+                sub = sub[sub["experiment.offset"] == sub["experiment.offset"].min()]
             for _, r in sub.iterrows():
                 f = artifact(r.dir, r.run_id, "gimbal.csv")
                 if f.is_file():
@@ -339,15 +342,17 @@ def fig_gimbal_yaw(d, out: Path):
     fig, ax = plt.subplots(figsize=(8, 4))
     for p, r, g in curves:
         mean_abs = float(np.mean(np.abs(g["yaw"])))
+        off = r.get("experiment.offset", np.nan)
         ax.plot(g["distance"], g["yaw"], color=PLANNER_COLORS.get(p), lw=1,
-                label=f"{p} (seed {r.seed}, mean |yaw| {mean_abs:.2f} rad)")
+                label=f"{p} ({'' if pd.isna(off) else f'Δ={off}, '}seed {r.seed}, "
+                      f"{r.outcome}, mean |yaw| {mean_abs:.2f} rad)")
     ax.axhline(0.5, color="k", ls=":", lw=0.8)
     ax.axhline(-0.5, color="k", ls=":", lw=0.8)
     ax.set_xlabel("distance travelled [m]")
     ax.set_ylabel("gimbal yaw (encoder) [rad]")
     ax.set_title("Gimbal yaw vs distance (dotted: ±0.5 rad)")
     ax.legend(fontsize=7)
-    return savefig(fig, out, "fig11_gimbal_yaw.png")
+    return savefig(fig, out, name)
 
 
 # ---------------------------------------------------------------------------------------------

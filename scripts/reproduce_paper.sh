@@ -1,0 +1,121 @@
+#!/usr/bin/env bash
+# One command for the paper's Sec. V: builds (Release), runs every experiment, renders every
+# table (Markdown + LaTeX) and figure (the notebooks) into results/, and writes
+# results/REPORT.md (our numbers beside the paper's, a verdict per claim, generated from the data
+# by scripts/make_report.py). Resumable: finished runs are skipped when re-run.
+#
+#   scripts/reproduce_paper.sh [--jobs N] [--out DIR] [--sim2-seeds N] [--sim1-seeds N]
+#                              [--mapping-seeds N] [--ablation-seeds N] [--skip-build]
+#                              [--set key=value]...   (passed to every run, e.g. a smoke test:
+#                                                      --set experiment.max_time=3)
+#
+# Repeat counts (defaults): mapping evaluation 5 (the paper's count, Sec. V-B); Sim2 3 per
+# planner, Sim1 1 per planner and offset, ablation 1 per solver x degree (the paper gives no
+# count; these keep the whole command near 15 min on 2 cores — raise them for tighter CIs).
+# VANTAGE_BIN=path uses another vantage binary (with --skip-build).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+sets=()
+jobs=2 out=results sim2_seeds=3 sim1_seeds=1 mapping_seeds=5 ablation_seeds=1 build=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --jobs) jobs=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --sim2-seeds) sim2_seeds=$2; shift 2 ;;
+    --sim1-seeds) sim1_seeds=$2; shift 2 ;;
+    --mapping-seeds) mapping_seeds=$2; shift 2 ;;
+    --ablation-seeds) ablation_seeds=$2; shift 2 ;;
+    --skip-build) build=0; shift ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
+    *) echo "reproduce_paper.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+py=/usr/bin/python3  # Debian's python3 (numpy, pandas, matplotlib, jupyter)
+start=$(date +%s)
+step() { echo "[$(( $(date +%s) - start )) s] $*" >&2; }
+
+if [ "$build" = 1 ]; then
+  step "build (Release)"
+  scripts/build.sh release
+fi
+vantage=${VANTAGE_BIN:-$root/build/release/experiments/vantage}
+[ -x "$vantage" ] || { echo "reproduce_paper.sh: no vantage binary at $vantage" >&2; exit 1; }
+mkdir -p "$out"/{tables,figures,logs,sweeps}
+has() { "$vantage" --help 2>&1 | grep -q "$1"; }
+
+step "Sim2, all planners, $sim2_seeds seeds (Table II)"
+"$vantage" run sim2 --seeds "$sim2_seeds" "${sets[@]}" --jobs "$jobs" --out "$out/sim2" >"$out/logs/sim2.log"
+
+step "Sim1 offset sweep, $sim1_seeds seeds (Fig. 10, 11)"
+sed "s/^seeds: .*/seeds: $sim1_seeds/" configs/sweeps/sim1_offsets.yaml >"$out/sweeps/sim1_offsets.yaml"
+"$vantage" sweep "$out/sweeps/sim1_offsets.yaml" "${sets[@]}" --jobs "$jobs" --out "$out/sim1" >"$out/logs/sim1.log"
+
+step "mapping evaluation, $mapping_seeds seeds (Fig. 7)"
+if has map-eval; then
+  "$vantage" map-eval --seeds "$mapping_seeds" "${sets[@]}" --jobs "$jobs" --out "$out/mapping" >"$out/logs/mapping.log"
+else
+  echo "  (this vantage has no map-eval: running mapping_eval per planner instead)" >&2
+  "$vantage" run mapping_eval --seeds "$mapping_seeds" "${sets[@]}" --jobs "$jobs" --out "$out/mapping" >"$out/logs/mapping.log"
+fi
+
+step "solver x degree ablation, $ablation_seeds seeds"
+sed "s/^seeds: .*/seeds: $ablation_seeds/" configs/sweeps/solver_degree.yaml >"$out/sweeps/solver_degree.yaml"
+"$vantage" sweep "$out/sweeps/solver_degree.yaml" "${sets[@]}" --jobs "$jobs" --out "$out/ablation" >"$out/logs/ablation.log"
+
+if has regression-eval; then
+  step "regression accuracy (Fig. 8/9)"
+  "$vantage" regression-eval --out "$out/regression" >"$out/logs/regression.log"
+else
+  step "regression-eval not available in this vantage: Fig. 8/9 skipped"
+fi
+
+step "information map layers (Fig. 6)"
+"$vantage" map-stats --export-dir "$out/map_layers" >"$out/logs/map_layers.log"
+
+step "planning benchmark (Fig. 12)"
+bench=$root/build/release/bench/planning/vantage_planning_bench
+if [ -x "$bench" ]; then
+  mkdir -p "$out/bench"
+  "$bench" --benchmark_format=json --benchmark_out_format=json \
+    --benchmark_out="$out/bench/vantage_planning_bench.json" >/dev/null
+else
+  echo "  (no $bench: Fig. 12 skipped; build with benchmarks on)" >&2
+fi
+
+step "tables (Markdown + LaTeX)"
+for spec in "sim2 table2" "sim2 table3" "sim1 offset" "ablation ablation" "mapping table2"; do
+  set -- $spec
+  [ -d "$out/$1/runs" ] || continue
+  for fmt in md latex; do
+    ext=$fmt; [ "$fmt" = latex ] && ext=tex
+    "$vantage" table "$out/$1" --layout "$2" --format "$fmt" >"$out/tables/$1_$2.$ext" \
+      2>>"$out/logs/tables.log" || echo "  table $1 $2 ($fmt) failed, see logs/tables.log" >&2
+  done
+done
+# Offsets grouped by the sweep's key (experiment.offset).
+for fmt in md latex; do
+  ext=$fmt; [ "$fmt" = latex ] && ext=tex
+  "$vantage" table "$out/sim1" --layout custom --group-by planner.name,experiment.offset \
+    --metrics ape_mean,ape_rmse --format "$fmt" >"$out/tables/sim1_by_offset.$ext" \
+    2>>"$out/logs/tables.log" || true
+done
+if [ -d "$out/mapping/runs" ] && has map-eval; then
+  for fmt in md latex; do
+    ext=$fmt; [ "$fmt" = latex ] && ext=tex
+    "$vantage" table "$out/mapping" --layout custom --group-by gain.layer --metrics ape_mean,ape_rmse \
+      --format "$fmt" >"$out/tables/mapping_layers.$ext" 2>>"$out/logs/tables.log" || true
+  done
+fi
+
+step "figures (notebooks)"
+abs_out=$(cd "$out" && pwd)
+( cd notebooks && PYDEVD_DISABLE_FILE_VALIDATION=1 VANTAGE_RESULTS="$abs_out" \
+    VANTAGE_FIGURES="$abs_out/figures" jupyter nbconvert --to notebook --execute \
+    --ExecutePreprocessor.kernel_name=python3 --ExecutePreprocessor.timeout=600 \
+    --output-dir "$abs_out/logs/notebooks" ./*.ipynb ) 2>"$out/logs/notebooks.log"
+
+total=$(( $(date +%s) - start ))
+step "report"
+"$py" scripts/make_report.py "$out" --runtime-s "$total"
+echo "reproduce_paper.sh: done in $total s ($(( total / 60 )) min); see $out/REPORT.md" >&2
