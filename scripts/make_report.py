@@ -23,6 +23,8 @@ import vantage_results as vr  # noqa: E402
 PAPER_TABLE2 = {"pas": (0.783, 0.954), "usv": (1.036, 1.234), "mst": (0.343, 0.413),
                 "rsdt": (0.194, 0.219), "iglov": (0.139, 0.167)}
 PAPER_THETA_ERR_MAX = 0.133  # [rad]
+PAPER_DEGREE = 6  # Table I: n
+PAPER_INTERVAL_DEG = 11.46  # the 0.2 rad sample interval of Fig. 9
 PAPER_IGLOV_YAW_BOUND = 0.5  # [rad] "yaw angles were smaller than 0.5 rad" (Sim1, Δ = -0.6)
 PAPER_DEGENERATE_YAW = 3.0   # [rad] USV/MST "reach a high value about 3.0 rad"
 WILSON_Z = 1.96
@@ -247,10 +249,14 @@ def section_regression(rep, root):
     for deg, r in t.iterrows():
         rep.add(f"| {deg} | {r['mean']:.4f} | {r['max']:.4f} | {int(r['count'])} |")
     rep.add("")
-    sel = df[df.degree == 6] if (df.degree == 6).any() else df
+    # The paper's setting: n = 6 (Table I), samples every 0.2 rad (11.46°).
+    sel = df[(df.degree == PAPER_DEGREE) & (np.abs(df.interval_deg - PAPER_INTERVAL_DEG) < 0.01)]
+    label = f"n = {PAPER_DEGREE}, Δθ = {PAPER_INTERVAL_DEG}°"
+    if sel.empty:
+        sel, label = df, "all degrees and intervals (the paper's setting was not run)"
     mx = float(sel.theta_err.max())
-    rep.claim(f"Sec. V-A: θ_err ≤ {PAPER_THETA_ERR_MAX} rad (degree 6)",
-              f"max θ_err {mx:.4f} rad over {len(sel)} cases",
+    rep.claim(f"Fig. 9: θ_err ≤ {PAPER_THETA_ERR_MAX} rad ({label})",
+              f"max θ_err {mx:.4f} rad over {len(sel)} locations",
               "**supported**" if mx <= PAPER_THETA_ERR_MAX else "**not supported**")
 
 
