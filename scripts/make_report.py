@@ -126,7 +126,9 @@ def section_table2(rep, root):
                 res = "**supported** (every run lost tracking)"
             rep.claim(f"Sim2: IGLOV has lower APE RMSE than {other.upper()} (Table II)",
                       f"RMSE({other}) − RMSE(iglov) = {fmt_ci(d, ci)} m"
-                      + (f"; {k_lost} {other} runs lost" if k_lost else ""), res)
+                      + f"; lost runs: {other} {k_lost}/{int((runs['planner.name'] == other).sum())}, "
+                      f"iglov {int(((runs['planner.name'] == 'iglov') & (runs.outcome != 'ok')).sum())}"
+                      f"/{int((runs['planner.name'] == 'iglov').sum())}", res)
 
 
 def section_sim1(rep, root):
