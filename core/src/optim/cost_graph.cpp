@@ -1,12 +1,18 @@
 #include "vantage/optim/cost_graph.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-
 namespace vantage {
+namespace {
+
+// Block count up to which a term's parameter / gradient pointer arrays live on the stack.
+constexpr size_t kInlineArity = 8;
+
+}  // namespace
 
 int CostGraph::AddParameterBlock(int size, std::string name) {
   if (size < 1) size = 1;  // a zero-size block is meaningless; documented as size >= 1
@@ -51,8 +57,7 @@ StatusOr<int> CostGraph::AddEntry(std::vector<TermEntry>* list, std::unique_ptr<
     }
     if (blocks_[static_cast<size_t>(blocks[k])].size != sizes[k]) {
       return Status::InvalidArgument("term '" + term->Name() + "': block '" +
-                                     blocks_[static_cast<size_t>(blocks[k])].name +
-                                     "' has size " +
+                                     blocks_[static_cast<size_t>(blocks[k])].name + "' has size " +
                                      std::to_string(blocks_[static_cast<size_t>(blocks[k])].size) +
                                      ", term expects " + std::to_string(sizes[k]));
     }
@@ -77,25 +82,41 @@ bool CostGraph::has_bounds() const {
 bool CostGraph::EvaluateEntry(const TermEntry& e, std::span<const double> x, double* value,
                               std::span<double> gradient, std::vector<double>* scratch) const {
   const size_t n = e.blocks.size();
-  // Small fixed-capacity pointer arrays would tie us to a maximum arity; vectors are cheap here.
-  std::vector<const double*> params(n);
-  std::vector<double*> grads(n, nullptr);
+  // Per-term pointer arrays on the stack for the usual small arities (the planning graphs'
+  // terms read 1-3 blocks); larger arities fall back to the heap. The gradient scratch only
+  // grows, so a whole Evaluate allocates at most once.
+  std::array<const double*, kInlineArity> params_inline;
+  std::array<double*, kInlineArity> grads_inline;
+  std::vector<const double*> params_heap;
+  std::vector<double*> grads_heap;
+  const double** params = params_inline.data();
+  double** grads = grads_inline.data();
+  if (n > kInlineArity) {
+    params_heap.resize(n);
+    grads_heap.resize(n);
+    params = params_heap.data();
+    grads = grads_heap.data();
+  }
   size_t scratch_size = 0;
   for (size_t k = 0; k < n; ++k) {
     scratch_size += static_cast<size_t>(blocks_[static_cast<size_t>(e.blocks[k])].size);
   }
-  if (!gradient.empty()) scratch->assign(scratch_size, 0.0);
+  if (!gradient.empty()) {
+    if (scratch->size() < scratch_size) scratch->resize(scratch_size);
+    std::fill_n(scratch->begin(), scratch_size, 0.0);
+  }
   size_t cursor = 0;
   for (size_t k = 0; k < n; ++k) {
     const BlockInfo& b = blocks_[static_cast<size_t>(e.blocks[k])];
     params[k] = x.data() + b.offset;
+    grads[k] = nullptr;
     if (!gradient.empty()) {
       grads[k] = scratch->data() + cursor;
       cursor += static_cast<size_t>(b.size);
     }
   }
   double v = 0.0;
-  if (!e.term->Evaluate(params.data(), &v, gradient.empty() ? nullptr : grads.data())) {
+  if (!e.term->Evaluate(params, &v, gradient.empty() ? nullptr : grads)) {
     return false;
   }
   if (!std::isfinite(v)) return false;
@@ -162,8 +183,8 @@ std::string CostGraph::ToDot() const {
   std::ostringstream out;
   out << "graph cost_graph {\n  node [fontname=\"Helvetica\"];\n";
   for (int i = 0; i < num_blocks(); ++i) {
-    out << "  b" << i << " [shape=ellipse, label=\"" << blocks_[static_cast<size_t>(i)].name
-        << " (" << blocks_[static_cast<size_t>(i)].size << ")\"];\n";
+    out << "  b" << i << " [shape=ellipse, label=\"" << blocks_[static_cast<size_t>(i)].name << " ("
+        << blocks_[static_cast<size_t>(i)].size << ")\"];\n";
   }
   auto emit = [&out](const std::vector<TermEntry>& list, const char* prefix, const char* shape) {
     for (size_t k = 0; k < list.size(); ++k) {

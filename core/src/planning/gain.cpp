@@ -162,27 +162,35 @@ void LocalInformation::SetLayer(InformationLayer layer) {
   ++stamp_;  // invalidates every cached weight
 }
 
-double LocalInformation::Weight(int voxel, const Eigen::Vector3d& camera) const {
+void LocalInformation::SelectCamera(const Eigen::Vector3d& camera) const {
   if (!(camera == camera_)) {
     camera_ = camera;
     ++stamp_;  // invalidates every cached weight
   }
+}
+
+double LocalInformation::CachedWeight(int voxel) const {
   const size_t i = static_cast<size_t>(voxel);
   if (weight_stamp_[i] != stamp_) {
     weight_stamp_[i] = stamp_;
     switch (layer_) {
       case InformationLayer::kFisher:
-        weighted_[i] = FisherInformation(fisher_, camera, centers_[i]);
+        weighted_[i] = FisherInformation(fisher_, camera_, centers_[i]);
         break;
       case InformationLayer::kDistribution:
         weighted_[i] = distribution_[i];
         break;
       case InformationLayer::kWeighted:
-        weighted_[i] = distribution_[i] * FisherInformation(fisher_, camera, centers_[i]);
+        weighted_[i] = distribution_[i] * FisherInformation(fisher_, camera_, centers_[i]);
         break;
     }
   }
   return weighted_[i];
+}
+
+double LocalInformation::Weight(int voxel, const Eigen::Vector3d& camera) const {
+  SelectCamera(camera);
+  return CachedWeight(voxel);
 }
 
 double LocalInformation::NeighborhoodInformation(const Eigen::Vector3d& camera,
@@ -196,6 +204,7 @@ double LocalInformation::NeighborhoodInformation(const Eigen::Vector3d& camera,
     hi[a] = std::min(dims_[a] - 1, FloorCell((p[a] + radius - origin_[a]) / resolution_, dims_[a]));
     if (lo[a] > hi[a]) return 0.0;
   }
+  SelectCamera(camera);
   // Visit only the cells of the ball: per column, the z range where dz² ≤ r² − dx² − dy².
   double sum = 0.0;
   for (int y = lo[1]; y <= hi[1]; ++y) {
@@ -207,11 +216,12 @@ double LocalInformation::NeighborhoodInformation(const Eigen::Vector3d& camera,
       const double dz = std::sqrt(rest);
       const int z0 = std::max(lo[2], CeilCell((p.z() - dz - origin_.z()) / resolution_, dims_[2]));
       const int z1 = std::min(hi[2], FloorCell((p.z() + dz - origin_.z()) / resolution_, dims_[2]));
+      const double dxy2 = dx * dx + dy * dy;
       for (int z = z0; z <= z1; ++z) {
-        const Eigen::Vector3d c = origin_ + resolution_ * Eigen::Vector3d(x, y, z);
-        if ((c - p).squaredNorm() > r2) continue;  // exact test (the slack above is 1e-9)
+        const double dz_cell = origin_.z() + z * resolution_ - p.z();
+        if (dxy2 + dz_cell * dz_cell > r2) continue;  // exact test (the slack above is 1e-9)
         const int i = Cell(x, y, z);
-        if (i >= 0) sum += Weight(i, camera);
+        if (i >= 0) sum += CachedWeight(i);
       }
     }
   }

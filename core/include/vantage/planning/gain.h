@@ -108,6 +108,10 @@ class LocalInformation {
   int Cell(int x, int y, int z) const;  // voxel index, kEmpty
   std::optional<double> ColumnTop(int x, int y) const;
   double Weight(int voxel, const Eigen::Vector3d& camera) const;
+  // Weight split in two for inner loops: make `camera` the cached one (once per query), then
+  // the layer value of a voxel for it.
+  void SelectCamera(const Eigen::Vector3d& camera) const;
+  double CachedWeight(int voxel) const;
 
   const InformationMap* map_ = nullptr;  // OnDemand only
   InformationLayer layer_ = InformationLayer::kWeighted;
