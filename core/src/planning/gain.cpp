@@ -197,15 +197,11 @@ double LocalInformation::NeighborhoodInformation(const Eigen::Vector3d& camera,
                                                  const Eigen::Vector3d& p, double radius) const {
   if (cells_.empty()) return 0.0;
   const double r2 = radius * radius;
-  // Cell ranges by multiplication with 1/resolution: its rounding (~1e-16 relative) is far
-  // inside kCellSlack, so the candidate cells, and the exact test below, are unchanged.
-  const double inverse_resolution = 1.0 / resolution_;
   int lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     // Local cell c has centre origin + c·resolution.
-    lo[a] = std::max(0, CeilCell((p[a] - radius - origin_[a]) * inverse_resolution, dims_[a]));
-    hi[a] = std::min(dims_[a] - 1,
-                     FloorCell((p[a] + radius - origin_[a]) * inverse_resolution, dims_[a]));
+    lo[a] = std::max(0, CeilCell((p[a] - radius - origin_[a]) / resolution_, dims_[a]));
+    hi[a] = std::min(dims_[a] - 1, FloorCell((p[a] + radius - origin_[a]) / resolution_, dims_[a]));
     if (lo[a] > hi[a]) return 0.0;
   }
   SelectCamera(camera);
@@ -218,10 +214,8 @@ double LocalInformation::NeighborhoodInformation(const Eigen::Vector3d& camera,
       const double rest = r2 - dx * dx - dy * dy;
       if (rest < 0.0) continue;
       const double dz = std::sqrt(rest);
-      const int z0 =
-          std::max(lo[2], CeilCell((p.z() - dz - origin_.z()) * inverse_resolution, dims_[2]));
-      const int z1 =
-          std::min(hi[2], FloorCell((p.z() + dz - origin_.z()) * inverse_resolution, dims_[2]));
+      const int z0 = std::max(lo[2], CeilCell((p.z() - dz - origin_.z()) / resolution_, dims_[2]));
+      const int z1 = std::min(hi[2], FloorCell((p.z() + dz - origin_.z()) / resolution_, dims_[2]));
       const double dxy2 = dx * dx + dy * dy;
       for (int z = z0; z <= z1; ++z) {
         const double dz_cell = origin_.z() + z * resolution_ - p.z();
