@@ -69,6 +69,8 @@ polynomial:
   degree: 6                   # polynomial degree n per circle (Table I)
   fit: qr                     # qr (scaled Vandermonde, stable) | normal (Eq. 16 as written)
   best_point: gradient        # gradient (the paper: ascent from the best sample) | exact
+  best_point_window: 100.0    # search +-this many delta_theta around each circle's best sample (>= n_sp: all, the paper; 1: see docs)
+  best_circle: polynomial     # polynomial (largest fitted value, the paper) | sample (circle of the best sample)
 
 horizon:
   length: 6                   # receding-horizon steps L (Table I)

@@ -147,6 +147,8 @@ const std::vector<PlannerKey>& PlannerKeys() {
       {"polynomial.degree", "degree", {"iglov"}},
       {"polynomial.fit", "fit", {"iglov"}},
       {"polynomial.best_point", "best_point", {"iglov"}},
+      {"polynomial.best_point_window", "best_point_window", {"iglov"}},
+      {"polynomial.best_circle", "best_circle", {"iglov"}},
       {"horizon.length", "horizon", {"iglov"}},
       {"horizon.lambda_info", "lambda_info", {"iglov"}},
       {"horizon.lambda_smo", "lambda_smo", {"iglov"}},

@@ -193,6 +193,12 @@ StatusOr<std::unique_ptr<Planner>> CreatePlanner(std::string_view name,
         "best_point",
         {{"gradient", BestPointMethod::kGradientAscent}, {"exact", BestPointMethod::kExactRoots}},
         &o.best_point.method));
+    VANTAGE_RETURN_IF_ERROR(r.Double("best_point_window", &o.best_point.search_half_width));
+    VANTAGE_RETURN_IF_ERROR(r.Choice<BestPointOptions::Circle>(
+        "best_circle",
+        {{"polynomial", BestPointOptions::Circle::kPolynomialValue},
+         {"sample", BestPointOptions::Circle::kBestSample}},
+        &o.best_point.circle));
     VANTAGE_RETURN_IF_ERROR(r.Integer("horizon", &o.horizon.horizon_length));
     VANTAGE_RETURN_IF_ERROR(r.Double("lambda_info", &o.horizon.lambda_info));
     VANTAGE_RETURN_IF_ERROR(r.Double("lambda_smo", &o.horizon.lambda_smo));

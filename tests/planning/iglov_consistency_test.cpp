@@ -18,7 +18,8 @@
 // maxima of the circles are where the fits peak. Selecting the circle by the largest fitted
 // value has the same cause: a flattened sharp peak loses against a broad, lower bump on
 // another circle. The fix restricts the per-circle search to ±search_half_width·Δθ around
-// the circle's best sample (default 1) and takes the circle of the best sample.
+// the circle's best sample (best_point.search_half_width = 1) and takes the circle of the best
+// sample (best_point.circle = kBestSample); both are options, the paper's rules stay default.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -92,10 +93,6 @@ Eigen::Isometry3d LevelPose(const Eigen::Vector3d& position, double yaw) {
 }
 
 TEST(IglovConsistency, SingleStepBestPointIsNearRsdtBestSampleOnSim2Inputs) {
-  // Fails on the whole-interval best point (3 of 12 inputs, gaps 0.37-0.56 rad); the fix is
-  // /work/wt/iglovdiag.patch (best-point search window + circle of the best sample), which
-  // also removes this skip.
-  GTEST_SKIP() << "IGLOV best point drifts from RSDT's best sample: apply iglovdiag.patch";
   const std::vector<DumpedInput> inputs = LoadInputs();
   ASSERT_EQ(inputs.size(), 12u);
   PlannerCommonOptions common;
@@ -104,6 +101,10 @@ TEST(IglovConsistency, SingleStepBestPointIsNearRsdtBestSampleOnSim2Inputs) {
   iglov_options.common = common;
   iglov_options.horizon.horizon_length = 1;
   iglov_options.horizon.lambda_smo = 0.0;
+  // The fix (docs/planning.md, "Search window"): the best point within one sample spacing of
+  // each circle's best sample, on the circle of the best sample.
+  iglov_options.best_point.search_half_width = 1.0;
+  iglov_options.best_point.circle = BestPointOptions::Circle::kBestSample;
   RsdtOptions rsdt_options;
   rsdt_options.common = common;
   const double spacing = common.sampling.angle_step;

@@ -56,6 +56,15 @@ TEST(ExperimentConfig, BadNamesAndValuesAreReportedWithTheirKey) {
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("--set: key 'map.resolution'"), std::string::npos) << s.message();
 
+  c = LoadExperimentConfig("", {"polynomial.best_circle=largest"});
+  ASSERT_TRUE(c.ok());
+  s = ValidateExperimentConfig(*c);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("polynomial.best_circle"), std::string::npos) << s.message();
+  c = LoadExperimentConfig("", {"polynomial.best_circle=sample", "polynomial.best_point_window=1"});
+  ASSERT_TRUE(c.ok());
+  EXPECT_TRUE(ValidateExperimentConfig(*c).ok());
+
   EXPECT_FALSE(LoadExperimentConfig("", {"experiment.scenrio=sim1"}).ok());
 }
 

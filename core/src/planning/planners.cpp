@@ -455,21 +455,38 @@ class IglovPlanner final : public Planner {
     BestPointOptions exact = o_.best_point;
     exact.method = BestPointMethod::kExactRoots;
     int best_sample_index = 0;
+    // The polynomial is trusted within search_half_width sample spacings of the best sample.
+    const double window = o_.best_point.search_half_width * o_.common.sampling.angle_step;
+    double best_lower = model->min_angle, best_upper = model->max_angle;
+    double best_sample_gain = -std::numeric_limits<double>::infinity();
     for (int i = 0; i < grid.num_circles; ++i) {
       const auto first = grid.gains.begin() + grid.Index(i, 0);
       std::span<const double> g(&*first, static_cast<size_t>(P));
       auto f = fitter.Fit(g);
       if (!f.ok()) return f.status();
       const int j = static_cast<int>(std::max_element(g.begin(), g.end()) - g.begin());
-      const BestPoint b = MaximizeOnInterval(*f, model->min_angle, model->max_angle,
-                                             grid.angles[static_cast<size_t>(j)], o_.best_point);
-      if (b.value > best_value) {
+      const double theta_j = grid.angles[static_cast<size_t>(j)];
+      const double lower = std::max(model->min_angle, theta_j - window);
+      const double upper = std::min(model->max_angle, theta_j + window);
+      const BestPoint b = MaximizeOnInterval(*f, lower, upper, theta_j, o_.best_point);
+      const double sample_gain = g[static_cast<size_t>(j)];
+      const bool by_sample = o_.best_point.circle == BestPointOptions::Circle::kBestSample;
+      const bool better = by_sample ? sample_gain > best_sample_gain ||
+                                          (sample_gain == best_sample_gain && b.value > best_value)
+                                    : b.value > best_value;
+      if (better) {
+        best_sample_gain = sample_gain;
         best_value = b.value;
         best_start = {i, b.theta};
         best_sample_index = grid.Index(i, j);
+        best_lower = lower;
+        best_upper = upper;
       }
       model->circles.push_back(std::move(*f));
     }
+    // The horizon variables of this step stay where the model is trusted.
+    model->min_angle = best_lower;
+    model->max_angle = best_upper;
     // F_ref of the least-squares surrogate: the exact maximum over the circles the variable
     // can reach (one circle with angle variables), never below the best sampled gain.
     const bool with_radius = o_.horizon.variables == HorizonVariables::kAngleAndRadius;

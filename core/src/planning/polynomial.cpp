@@ -58,6 +58,7 @@ bool BestPointOptions::IsValid(std::string* error) const {
   }
   if (max_iterations < 0) return fail("best_point.max_iterations must be >= 0");
   if (!(step_tolerance > 0.0)) return fail("best_point.step_tolerance must be > 0");
+  if (!(search_half_width >= 0.0)) return fail("best_point.search_half_width must be >= 0");
   return true;
 }
 

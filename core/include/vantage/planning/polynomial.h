@@ -23,6 +23,7 @@
 //   if (!f.ok()) return f.status();
 //   vantage::BestPoint b = vantage::MaximizeOnInterval(*f, -M_PI, M_PI, best_sample_theta, {});
 
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -101,6 +102,19 @@ struct BestPointOptions {
   int max_iterations = 100;
   // Stop when the accepted step is shorter than this [rad].
   double step_tolerance = 1e-9;
+  // Half-width of the search interval around the circle's best sample, in sample spacings Δθ:
+  // the best point is sought in [θ_j − w·Δθ, θ_j + w·Δθ] ∩ [−θ_max, θ_max]. A degree-6 least-
+  // squares fit over [−π, π] resolves ~1 rad: it flattens the sharp motion-direction peak of
+  // g = S(1 − κ|θ|/π) and moves its maximum 0.2-0.6 rad toward the side with more mass (see
+  // tests/planning/iglov_consistency_test.cpp). w = 1 keeps the polynomial a refinement between
+  // the best sample's neighbours; +inf (default) searches the whole interval (the paper).
+  // With a finite w the horizon variables of a step are bounded to its best circle's window.
+  double search_half_width = std::numeric_limits<double>::infinity();
+  // How the best circle (Eq. 19) is chosen: the largest polynomial value at the circles' best
+  // points (the paper), or the circle of the best sample (a smooth fit underestimates a sharp
+  // peak and prefers circles with broad, lower gains; ties: the larger polynomial value).
+  enum class Circle { kPolynomialValue, kBestSample };
+  Circle circle = Circle::kPolynomialValue;
   bool IsValid(std::string* error) const;
 };
 

@@ -14,10 +14,11 @@
 //            fallback_distance, prediction_time_step
 //   usv:     num_yaws, horizontal_fov_deg, vertical_fov_deg, max_range
 //   mst:     num_samples, max_distance, seed
-//   iglov:   degree, fit (qr|normal), best_point (gradient|exact), horizon, lambda_info,
-//            lambda_smo, variables (angle|angle-radius), constrain_gimbal (true|false),
-//            max_angle_change_deg, solver (registry name, default gd), solver.<key> (passed
-//            to the solver as <key>)
+//   iglov:   degree, fit (qr|normal), best_point (gradient|exact),
+//            best_point_window (in sample spacings), best_circle (polynomial|sample), horizon,
+//            lambda_info, lambda_smo, variables (angle|angle-radius),
+//            constrain_gimbal (true|false), max_angle_change_deg, solver (registry name,
+//            default gd), solver.<key> (passed to the solver as <key>)
 // An unknown key (for that planner) or a malformed value is an InvalidArgument naming the key.
 //
 // Usage:
