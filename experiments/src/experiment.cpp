@@ -256,6 +256,7 @@ struct LoopResult {
   std::string message;
   StampedTrajectory estimate, ground_truth;  // camera poses, same stamps
   std::vector<Eigen::Isometry3d> truth_by_frame;  // ground-truth camera pose of frame i
+  std::vector<TrackResult> tracking;              // the SLAM's per-frame result
   std::vector<GimbalLogRow> gimbal_log;
   std::vector<Eigen::Vector4d> landing_points;  // time, x, y, z
   std::vector<double> planning_times, objectives, solver_iterations;
@@ -306,6 +307,7 @@ StatusOr<LoopResult> RunLoop(const Settings& s, const ClosedLoopObserver& observ
     if (!track.ok()) return track.status();
     ++out.frames;
     out.truth_by_frame.push_back(frame->T_world_camera);
+    out.tracking.push_back(*track);
     out.distance = frame->base.arc_length;
     out.duration = frame->observation.frame.time;
     for (const MapPointUpdate& u : slam->TakeMapUpdates()) {
@@ -560,6 +562,17 @@ RunRecord RunExperiment(const Config& base, const RunSpec& spec, const std::stri
         csv << p[0] << "," << p[1] << "," << p[2] << "," << p[3] << "\n";
       }
       st = WriteFileAtomically((dir / "landing_points.csv").string(), csv.str());
+    }
+    if (st.ok()) {
+      std::ostringstream csv;
+      csv.precision(17);
+      csv << "frame,time,status,features,matches,inliers,keyframe\n";
+      for (const TrackResult& t : loop->tracking) {
+        csv << t.frame_index << "," << t.time << "," << TrackStatusName(t.status) << ","
+            << t.num_features << "," << t.num_matches << "," << t.num_inliers << ","
+            << (t.is_keyframe ? 1 : 0) << "\n";
+      }
+      st = WriteFileAtomically((dir / "frames.csv").string(), csv.str());
     }
     if (st.ok()) st = WriteFileAtomically((dir / "config.yaml").string(), config.ToYaml());
     if (!st.ok()) {

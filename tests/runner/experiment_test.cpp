@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 namespace vantage {
 namespace {
@@ -95,8 +96,17 @@ TEST(Experiment, ShortClosedLoopRunIsAccurateAndDeterministic) {
   EXPECT_LT(a.metrics.at("ape_rmse"), 0.5);       // a 6 m run on mostly grass stays on track
   EXPECT_GT(a.metrics.at("ape_rmse"), 0.0);       // noise is on: the estimate is not the truth
   EXPECT_GT(a.metrics.at("map_points"), 100);
-  for (const char* f : {"estimate_tum.txt", "ground_truth_tum.txt", "gimbal.csv", "planning.csv", "config.yaml"}) {
+  for (const char* f : {"estimate_tum.txt", "ground_truth_tum.txt", "gimbal.csv", "planning.csv", "frames.csv",
+                        "config.yaml"}) {
     EXPECT_TRUE(fs::exists(artifacts / a.run_id / f)) << f;
+  }
+  {
+    // One line per frame with the SLAM's counts; the count matches the record.
+    std::ifstream frames(artifacts / a.run_id / "frames.csv");
+    std::string line;
+    int lines = 0;
+    while (std::getline(frames, line)) ++lines;
+    EXPECT_EQ(lines - 1, static_cast<int>(a.metrics.at("frames")));
   }
   const RunRecord b = RunExperiment(*c, Spec("rsdt", 3), "");
   EXPECT_EQ(WithoutTiming(a), WithoutTiming(b));

@@ -40,12 +40,12 @@ TEST(Export, AllArtifactsExistAndParse) {
   ASSERT_TRUE(s.ok()) << s.status().ToString();
   EXPECT_EQ(s->record.outcome, RunOutcome::kOk) << s->record.message;
   for (const char* f : {"estimate_tum.txt", "ground_truth_tum.txt", "gimbal.csv", "planning.csv",
-                        "landing_points.csv", "config.yaml", "record.json", "map_fisher.ot",
+                        "landing_points.csv", "frames.csv", "config.yaml", "record.json", "map_fisher.ot",
                         "map_distribution.ot", "map_weighted.ot", "map_layers.csv"}) {
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
   }
   EXPECT_FALSE(fs::exists(out / ".export-staging"));
-  EXPECT_EQ(s->files.size(), 11u);
+  EXPECT_EQ(s->files.size(), 12u);
 
   StatusOr<StampedTrajectory> est = ReadTumTrajectory((out / "estimate_tum.txt").string());
   StatusOr<StampedTrajectory> gt = ReadTumTrajectory((out / "ground_truth_tum.txt").string());
