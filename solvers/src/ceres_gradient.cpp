@@ -163,9 +163,7 @@ StatusOr<CeresGradientSolver::Options> CeresGradientSolver::Options::FromParams(
 }
 
 StatusOr<std::unique_ptr<Solver>> CeresGradientSolver::Create(const SolverParams& params) {
-  StatusOr<Options> o = Options::FromParams(params);
-  if (!o.ok()) return o.status();
-  return std::unique_ptr<Solver>(std::make_unique<CeresGradientSolver>(*o));
+  return internal::CreateFromParams<CeresGradientSolver>(params);
 }
 
 SolverSummary CeresGradientSolver::Solve(const CostGraph& graph, std::span<double> x) const {

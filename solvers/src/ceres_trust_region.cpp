@@ -125,9 +125,7 @@ StatusOr<CeresTrustRegionSolver::Options> CeresTrustRegionSolver::Options::FromP
 }
 
 StatusOr<std::unique_ptr<Solver>> CeresTrustRegionSolver::Create(const SolverParams& params) {
-  StatusOr<Options> o = Options::FromParams(params);
-  if (!o.ok()) return o.status();
-  return std::unique_ptr<Solver>(std::make_unique<CeresTrustRegionSolver>(*o));
+  return internal::CreateFromParams<CeresTrustRegionSolver>(params);
 }
 
 SolverSummary CeresTrustRegionSolver::Solve(const CostGraph& graph, std::span<double> x) const {

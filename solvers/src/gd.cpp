@@ -38,9 +38,7 @@ StatusOr<GradientDescentSolver::Options> GradientDescentSolver::Options::FromPar
 }
 
 StatusOr<std::unique_ptr<Solver>> GradientDescentSolver::Create(const SolverParams& params) {
-  StatusOr<Options> o = Options::FromParams(params);
-  if (!o.ok()) return o.status();
-  return std::unique_ptr<Solver>(std::make_unique<GradientDescentSolver>(*o));
+  return internal::CreateFromParams<GradientDescentSolver>(params);
 }
 
 SolverSummary GradientDescentSolver::Solve(const CostGraph& graph, std::span<double> x) const {

@@ -76,9 +76,7 @@ StatusOr<SamplingSolver::Options> SamplingSolver::Options::FromParams(const Solv
 }
 
 StatusOr<std::unique_ptr<Solver>> SamplingSolver::Create(const SolverParams& params) {
-  StatusOr<Options> o = Options::FromParams(params);
-  if (!o.ok()) return o.status();
-  return std::unique_ptr<Solver>(std::make_unique<SamplingSolver>(*o));
+  return internal::CreateFromParams<SamplingSolver>(params);
 }
 
 SolverSummary SamplingSolver::Solve(const CostGraph& graph, std::span<double> x) const {

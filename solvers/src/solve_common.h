@@ -10,6 +10,7 @@
 //  * final_objective is graph.Evaluate at the returned x.
 
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -17,6 +18,7 @@
 
 #include "vantage/optim/cost_graph.h"
 #include "vantage/optim/solver.h"
+#include "vantage/solvers/solver_params.h"
 
 namespace vantage::internal {
 
@@ -72,5 +74,14 @@ SolverSummary RunSolve(std::string_view solver_name, const CostGraph& graph, std
 // Summary for a problem the solver rejects before starting (x untouched).
 SolverSummary RejectProblem(std::string_view solver_name, const CostGraph& graph,
                             std::span<const double> x, std::string message);
+
+// The factory every solver's Create() uses: parse and validate S::Options from the params,
+// then construct S.
+template <typename S>
+StatusOr<std::unique_ptr<Solver>> CreateFromParams(const SolverParams& params) {
+  StatusOr<typename S::Options> o = S::Options::FromParams(params);
+  if (!o.ok()) return o.status();
+  return std::unique_ptr<Solver>(std::make_unique<S>(*o));
+}
 
 }  // namespace vantage::internal
