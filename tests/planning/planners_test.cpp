@@ -80,6 +80,47 @@ TEST(LocalInformation, MatchesDirectMapQueries) {
   EXPECT_LT(lazy.num_voxels(), eager.num_voxels());  // fetched only what the queries touched
 }
 
+// OnDemand fetches whole terrain columns: check it on a genuinely 3-D scene (columns with
+// several occupied voxels, some above the local box) after moves and removals.
+TEST(LocalInformation, ColumnFetchMatchesMapOnThreeDimensionalScene) {
+  auto created = InformationMap::Create({});
+  ASSERT_TRUE(created.ok());
+  InformationMap& map = *created;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> xy(-4.0, 4.0), z(-1.0, 6.0);
+  constexpr int kPoints = 6000;
+  for (int id = 0; id < kPoints; ++id) ASSERT_TRUE(map.Insert(id, {xy(rng), xy(rng), z(rng)}).ok());
+  for (int id = 0; id < kPoints; id += 3) ASSERT_TRUE(map.Remove(id).ok());
+  for (int id = 1; id < kPoints; id += 5) {
+    if (id % 3 == 0) continue;  // removed above
+    ASSERT_TRUE(map.Move(id, {xy(rng), xy(rng), z(rng)}).ok());
+  }
+  const Eigen::Vector3d camera(0.3, 0.1, 1.0);
+  // Radius 3: the box spans z ∈ [−2, 4], so points up to z = 6 lie above it.
+  const LocalInformation eager = LocalInformation::Gather(map, camera, 3.0);
+  const LocalInformation lazy = LocalInformation::OnDemand(map, camera, 3.0);
+  std::uniform_real_distribution<double> near(-1.5, 1.5);
+  int nonzero = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Vector3d p = camera + Eigen::Vector3d(near(rng), near(rng), near(rng));
+    double expected = 0.0;
+    map.ForEachVoxelWithin(p, 0.8,
+                           [&](const VoxelView& v) { expected += map.Weighted(camera, v.key); });
+    nonzero += expected > 0.0 ? 1 : 0;
+    EXPECT_NEAR(lazy.NeighborhoodInformation(camera, p, 0.8), expected, 1e-9 * (1 + expected));
+    EXPECT_NEAR(eager.NeighborhoodInformation(camera, p, 0.8), expected, 1e-9 * (1 + expected));
+    // OnDemand's terrain height is the whole map column's top (above the box too), as the map's.
+    const auto h = lazy.SurfaceHeight(p.x(), p.y(), 0.4);
+    const auto hm = map.SurfaceHeight(p.x(), p.y(), 0.4);
+    ASSERT_EQ(h.has_value(), hm.has_value());
+    if (h) {
+      EXPECT_DOUBLE_EQ(*h, *hm);
+    }
+  }
+  EXPECT_GT(nonzero, 250);
+  EXPECT_GT(*map.SurfaceHeight(0.0, 0.0, 1.0), camera.z() + 3.0);  // the scene does exceed the box
+}
+
 // Eq. 12 with λ_d = (Σ I)/π: g = S·(1 − |θ|/π); normalisation divides by the largest S.
 TEST(SampleGrid, GainIsInformationTimesMotionFactor) {
   const InformationMap map = MakeMap(8.0, 2, 0.0, 3.0, -3.0, 3.0);

@@ -488,6 +488,13 @@ void InformationMap::ForEachVoxel(const std::function<void(const VoxelView&)>& f
   impl_->ForEachOccupied([&](const VoxelKey& key, const Impl::Cell& c) { f(impl_->View(key, c)); });
 }
 
+std::span<const std::uint16_t> InformationMap::ColumnKeys(std::uint16_t kx,
+                                                           std::uint16_t ky) const {
+  const std::vector<std::uint16_t>* column = impl_->columns.Find(PackColumn(kx, ky));
+  if (column == nullptr) return {};
+  return {column->data(), column->size()};
+}
+
 std::optional<double> InformationMap::SurfaceHeight(double x, double y, double radius) const {
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(radius) || radius < 0.0) {
     return std::nullopt;

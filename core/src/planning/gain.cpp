@@ -52,13 +52,12 @@ bool GainOptions::IsValid(std::string* error) const {
 }
 
 void LocalInformation::MakeBox(const InformationMap& map, const Eigen::Vector3d& center,
-                               double radius, int initial_state) {
+                               double radius, bool known) {
   map_ = nullptr;
   fisher_ = map.options().fisher;
   resolution_ = map.resolution();
   cells_.clear();
-  column_top_.clear();
-  column_known_.clear();
+  columns_.clear();
   centers_.clear();
   distribution_.clear();
   weighted_.clear();
@@ -77,16 +76,33 @@ void LocalInformation::MakeBox(const InformationMap& map, const Eigen::Vector3d&
   dims_[1] = hi->y - lo->y + 1;
   dims_[2] = hi->z - lo->z + 1;
   origin_ = map.CenterOf(*lo);
-  cells_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2], initial_state);
-  const size_t columns = static_cast<size_t>(dims_[0]) * dims_[1];
-  column_top_.assign(columns, std::numeric_limits<double>::quiet_NaN());
-  column_known_.assign(columns, initial_state == kUnknown ? 0 : 1);
+  cells_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2], kEmpty);
+  Column initial;
+  initial.known = known;
+  initial.top = std::numeric_limits<double>::quiet_NaN();
+  columns_.assign(static_cast<size_t>(dims_[0]) * dims_[1], initial);
+}
+
+void LocalInformation::AddVoxel(int x, int y, int z, const Eigen::Vector3d& center,
+                                double distribution) const {
+  cells_[static_cast<size_t>(CellIndex(x, y, z))] = static_cast<int>(centers_.size());
+  centers_.push_back(center);
+  distribution_.push_back(distribution);
+  weighted_.push_back(0.0);
+  weight_stamp_.push_back(0);
+  Column& column = columns_[static_cast<size_t>(ColumnIndex(x, y))];
+  if (column.z_lo > column.z_hi) {
+    column.z_lo = column.z_hi = z;
+  } else {
+    column.z_lo = std::min(column.z_lo, z);
+    column.z_hi = std::max(column.z_hi, z);
+  }
 }
 
 LocalInformation LocalInformation::Gather(const InformationMap& map, const Eigen::Vector3d& center,
                                           double radius) {
   LocalInformation local;
-  local.MakeBox(map, center, radius, kEmpty);
+  local.MakeBox(map, center, radius, /*known=*/true);
   if (local.cells_.empty()) return local;
   map.ForEachVoxelWithin(center, radius, [&](const VoxelView& v) {
     const int x = v.key.x - local.key_origin_[0];
@@ -96,15 +112,10 @@ LocalInformation LocalInformation::Gather(const InformationMap& map, const Eigen
         z >= local.dims_[2]) {
       return;  // cannot happen for a ball inside its own box; guards rounding at the edges
     }
-    local.cells_[static_cast<size_t>(local.CellIndex(x, y, z))] =
-        static_cast<int>(local.centers_.size());
-    local.centers_.push_back(v.center);
-    local.distribution_.push_back(v.distribution);
-    double& top = local.column_top_[static_cast<size_t>(y * local.dims_[0] + x)];
+    local.AddVoxel(x, y, z, v.center, v.distribution);
+    double& top = local.columns_[static_cast<size_t>(local.ColumnIndex(x, y))].top;
     if (std::isnan(top) || v.center.z() > top) top = v.center.z();
   });
-  local.weighted_.assign(local.centers_.size(), 0.0);
-  local.weight_stamp_.assign(local.centers_.size(), 0);
   return local;
 }
 
@@ -117,43 +128,28 @@ LocalInformation LocalInformation::OnDemand(const InformationMap& map,
 
 void LocalInformation::ResetOnDemand(const InformationMap& map, const Eigen::Vector3d& center,
                                      double radius) {
-  MakeBox(map, center, radius, kUnknown);
+  MakeBox(map, center, radius, /*known=*/false);
   map_ = &map;
 }
 
-int LocalInformation::Cell(int x, int y, int z) const {
-  int& c = cells_[static_cast<size_t>(CellIndex(x, y, z))];
-  if (c != kUnknown) return c;
-  const VoxelKey key{static_cast<std::uint16_t>(x + key_origin_[0]),
-                     static_cast<std::uint16_t>(y + key_origin_[1]),
-                     static_cast<std::uint16_t>(z + key_origin_[2])};
-  // I^D > 0 for every occupied voxel (μ > 0) and 0 for an empty one: one look-up.
-  const double d = map_->Distribution(key);
-  if (!(d > 0.0)) {
-    c = kEmpty;
-    return c;
+const LocalInformation::Column& LocalInformation::FetchColumn(int x, int y) const {
+  Column& column = columns_[static_cast<size_t>(ColumnIndex(x, y))];
+  if (column.known) return column;
+  column.known = true;
+  const auto kx = static_cast<std::uint16_t>(x + key_origin_[0]);
+  const auto ky = static_cast<std::uint16_t>(y + key_origin_[1]);
+  const std::span<const std::uint16_t> z_keys = map_->ColumnKeys(kx, ky);
+  if (z_keys.empty()) return column;
+  const std::uint16_t top = *std::max_element(z_keys.begin(), z_keys.end());
+  column.top = map_->CenterOf(VoxelKey{kx, ky, top}).z();
+  for (const std::uint16_t kz : z_keys) {
+    const int z = kz - key_origin_[2];
+    if (z < 0 || z >= dims_[2]) continue;
+    // I^D > 0 for every occupied voxel (μ > 0).
+    const double d = map_->Distribution(VoxelKey{kx, ky, kz});
+    if (d > 0.0) AddVoxel(x, y, z, origin_ + resolution_ * Eigen::Vector3d(x, y, z), d);
   }
-  c = static_cast<int>(centers_.size());
-  centers_.push_back(origin_ + resolution_ * Eigen::Vector3d(x, y, z));
-  distribution_.push_back(d);
-  weighted_.push_back(0.0);
-  weight_stamp_.push_back(0);
-  return c;
-}
-
-std::optional<double> LocalInformation::ColumnTop(int x, int y) const {
-  const size_t i = static_cast<size_t>(y * dims_[0] + x);
-  if (!column_known_[i]) {
-    column_known_[i] = 1;
-    // A quarter voxel: only this column's centre is within the horizontal radius.
-    constexpr double kColumnRadiusFraction = 0.25;
-    const auto top =
-        map_->SurfaceHeight(origin_.x() + x * resolution_, origin_.y() + y * resolution_,
-                            kColumnRadiusFraction * resolution_);
-    column_top_[i] = top.value_or(std::numeric_limits<double>::quiet_NaN());
-  }
-  if (std::isnan(column_top_[i])) return std::nullopt;
-  return column_top_[i];
+  return column;
 }
 
 void LocalInformation::SetLayer(InformationLayer layer) {
@@ -205,23 +201,27 @@ double LocalInformation::NeighborhoodInformation(const Eigen::Vector3d& camera,
     if (lo[a] > hi[a]) return 0.0;
   }
   SelectCamera(camera);
-  // Visit only the cells of the ball: per column, the z range where dz² ≤ r² − dx² − dy².
+  // Visit the occupied cells of the ball's bounding box, column by column.
   double sum = 0.0;
   for (int y = lo[1]; y <= hi[1]; ++y) {
     const double dy = origin_.y() + y * resolution_ - p.y();
     for (int x = lo[0]; x <= hi[0]; ++x) {
       const double dx = origin_.x() + x * resolution_ - p.x();
-      const double rest = r2 - dx * dx - dy * dy;
-      if (rest < 0.0) continue;
-      const double dz = std::sqrt(rest);
-      const int z0 = std::max(lo[2], CeilCell((p.z() - dz - origin_.z()) / resolution_, dims_[2]));
-      const int z1 = std::min(hi[2], FloorCell((p.z() + dz - origin_.z()) / resolution_, dims_[2]));
       const double dxy2 = dx * dx + dy * dy;
+      if (dxy2 > r2) continue;
+      const Column& stored = columns_[static_cast<size_t>(ColumnIndex(x, y))];
+      const Column& column = stored.known ? stored : FetchColumn(x, y);
+      // The ball's z range of this column is at most its bounding box's (2·d_n/resolution + 1
+      // cells); the exact test below decides, so no per-column square root is needed.
+      const int z0 = std::max(lo[2], column.z_lo);
+      const int z1 = std::min(hi[2], column.z_hi);
+      const int* cells = cells_.data() + CellIndex(x, y, 0);
       for (int z = z0; z <= z1; ++z) {
+        const int i = cells[z];
+        if (i < 0) continue;
         const double dz_cell = origin_.z() + z * resolution_ - p.z();
         if (dxy2 + dz_cell * dz_cell > r2) continue;  // exact test (the slack above is 1e-9)
-        const int i = Cell(x, y, z);
-        if (i >= 0) sum += CachedWeight(i);
+        sum += CachedWeight(i);
       }
     }
   }
@@ -243,13 +243,8 @@ std::optional<double> LocalInformation::SurfaceHeight(double x, double y, double
       const double dx = origin_.x() + cx * resolution_ - x;
       const double dy = origin_.y() + cy * resolution_ - y;
       if (dx * dx + dy * dy > r2) continue;
-      const std::optional<double> top =
-          map_ != nullptr
-              ? ColumnTop(cx, cy)
-              : (std::isnan(column_top_[static_cast<size_t>(cy * dims_[0] + cx)])
-                     ? std::nullopt
-                     : std::optional<double>(column_top_[static_cast<size_t>(cy * dims_[0] + cx)]));
-      if (top && (!best || *top > *best)) best = top;
+      const double top = FetchColumn(cx, cy).top;
+      if (!std::isnan(top) && (!best || top > *best)) best = top;
     }
   }
   return best;
@@ -288,11 +283,14 @@ SampleGrid EvaluateSampleGrid(const LocalInformation& local, const Eigen::Vector
   g.points.reserve(n);
   g.information.reserve(n);
   g.gains.reserve(n);
+  // Unit directions of the sample angles (SampleOffset = r · direction), once per angle.
+  std::vector<Eigen::Vector2d> directions;
+  directions.reserve(g.angles.size());
+  for (double theta : g.angles) directions.push_back(SampleOffset(1.0, theta, motion_yaw));
   for (int i = 0; i < g.num_circles; ++i) {
     for (int j = 0; j < g.points_per_circle; ++j) {
-      const Eigen::Vector2d xy =
-          camera.head<2>() + SampleOffset(g.radii[static_cast<size_t>(i)],
-                                          g.angles[static_cast<size_t>(j)], motion_yaw);
+      const Eigen::Vector2d xy = camera.head<2>() + g.radii[static_cast<size_t>(i)] *
+                                                        directions[static_cast<size_t>(j)];
       const Eigen::Vector3d p(xy.x(), xy.y(),
                               LandingHeight(local, xy.x(), xy.y(), ground_height, options));
       const double s = local.NeighborhoodInformation(camera, p, options.neighborhood_radius);

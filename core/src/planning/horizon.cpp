@@ -1,6 +1,7 @@
 #include "vantage/planning/horizon.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace vantage {
@@ -73,13 +74,26 @@ Eigen::Vector3d HorizonVariable::Point(const double* x) const {
   return step->Point(x[0], circle >= 0 ? radius : x[1]);
 }
 
-Eigen::Matrix<double, 3, Eigen::Dynamic> HorizonVariable::Jacobian(const double* x) const {
-  Eigen::Matrix<double, 3, Eigen::Dynamic> j(3, BlockSize());
+PointJacobianMatrix HorizonVariable::Jacobian(const double* x) const {
+  PointJacobianMatrix j(3, BlockSize());
   Eigen::Vector3d dt, dr;
   step->PointJacobian(x[0], circle >= 0 ? radius : x[1], &dt, &dr);
   j.col(0) = dt;
   if (circle < 0) j.col(1) = dr;
   return j;
+}
+
+Eigen::Vector3d HorizonVariable::PointAndJacobian(const double* x,
+                                                  PointJacobianMatrix* jacobian) const {
+  const double r = circle >= 0 ? radius : x[1];
+  const double a = step->motion_yaw + x[0];
+  const double c = std::cos(a), s = std::sin(a);
+  if (jacobian != nullptr) {
+    jacobian->resize(3, BlockSize());
+    jacobian->col(0) << -r * s, r * c, 0.0;  // ∂p/∂θ, as StepGainModel::PointJacobian
+    if (circle < 0) jacobian->col(1) << c, s, 0.0;
+  }
+  return {step->camera.x() + r * c, step->camera.y() + r * s, step->landing_height};
 }
 
 double HorizonVariable::Gain(const double* x, double* gradient) const {
@@ -152,9 +166,8 @@ bool SmoothnessTerm::EvaluateResiduals(const double* const* blocks, double* resi
   if (jacobians != nullptr) {
     for (size_t k = 0; k < variables_.size(); ++k) {
       if (jacobians[k] == nullptr) continue;
-      const Eigen::Matrix<double, 3, Eigen::Dynamic> j = sqrt_lambda_ *
-                                                         kWeights[k + static_cast<size_t>(offset)] *
-                                                         variables_[k].Jacobian(blocks[k]);
+      const PointJacobianMatrix j = sqrt_lambda_ * kWeights[k + static_cast<size_t>(offset)] *
+                                    variables_[k].Jacobian(blocks[k]);
       for (int row = 0; row < 3; ++row) {
         for (int col = 0; col < j.cols(); ++col) {
           jacobians[k][row * j.cols() + col] = j(row, col);  // row-major
@@ -170,17 +183,21 @@ bool SmoothnessTerm::Evaluate(const double* const* blocks, double* value,
   static constexpr double kWeights[3] = {1.0, -2.0, 1.0};
   const int offset = fixed_first_ ? 1 : 0;
   Eigen::Vector3d d = fixed_first_ ? Eigen::Vector3d(*fixed_first_) : Eigen::Vector3d::Zero();
+  // At most three variables (a second difference); their Jacobians are computed with the points.
+  std::array<PointJacobianMatrix, 3> jacobians;
   for (size_t k = 0; k < variables_.size(); ++k) {
-    d += kWeights[k + static_cast<size_t>(offset)] * variables_[k].Point(blocks[k]);
+    const bool need_jacobian = gradients != nullptr && gradients[k] != nullptr;
+    d += kWeights[k + static_cast<size_t>(offset)] *
+         variables_[k].PointAndJacobian(blocks[k], need_jacobian ? &jacobians[k] : nullptr);
   }
   const double lambda = sqrt_lambda_ * sqrt_lambda_;
   *value = lambda * d.squaredNorm();
   if (gradients != nullptr) {
     for (size_t k = 0; k < variables_.size(); ++k) {
       if (gradients[k] == nullptr) continue;
-      const Eigen::Matrix<double, 3, Eigen::Dynamic> j = variables_[k].Jacobian(blocks[k]);
-      const Eigen::VectorXd g =
-          2.0 * lambda * kWeights[k + static_cast<size_t>(offset)] * (j.transpose() * d);
+      const Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 2, 1> g =
+          2.0 * lambda * kWeights[k + static_cast<size_t>(offset)] *
+          (jacobians[k].transpose() * d);
       for (int c = 0; c < g.size(); ++c) gradients[k][c] = g(c);
     }
   }
@@ -211,9 +228,9 @@ bool GimbalLimitConstraint::Evaluate(const double* const* blocks, double* value,
   *value = sign_ * ((is_yaw ? yaw : pitch) - limit_);
   if (gradients != nullptr && gradients[0] != nullptr) {
     // d depends on x through p: ∂d/∂x = Rᵀ ∂p/∂x.
-    const Eigen::Matrix<double, 3, Eigen::Dynamic> jd =
-        pose.linear().transpose() * variable_.Jacobian(blocks[0]);
-    const Eigen::VectorXd g = sign_ * (jd.transpose() * (is_yaw ? dyaw : dpitch));
+    const PointJacobianMatrix jd = pose.linear().transpose() * variable_.Jacobian(blocks[0]);
+    const Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 2, 1> g =
+        sign_ * (jd.transpose() * (is_yaw ? dyaw : dpitch));
     for (int c = 0; c < g.size(); ++c) gradients[0][c] = g(c);
   }
   return std::isfinite(*value);

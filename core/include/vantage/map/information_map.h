@@ -34,6 +34,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "vantage/common/status.h"
@@ -138,6 +139,10 @@ class InformationMap {
   // order is brick-array order (bricks are appended when first occupied and a released brick's
   // slot is reused last-in-first-out), cells x-fastest within a brick.
   void ForEachVoxel(const std::function<void(const VoxelView&)>& f) const;
+
+  // z keys of the occupied voxels of the key column (kx, ky), in no particular order (empty if
+  // none): one hash look-up. The span is valid until the next update of the map.
+  std::span<const std::uint16_t> ColumnKeys(std::uint16_t kx, std::uint16_t ky) const;
 
   // Highest occupied voxel-centre z within horizontal distance `radius` of (x, y); nullopt if
   // none. Used to put view-landing-points on the terrain.

@@ -20,8 +20,10 @@
 //
 // LocalInformation holds the voxels near the robot in a dense local grid for one planning
 // cycle, so that the ~200 samples of every horizon step are evaluated by array look-ups; cells
-// are fetched from the map either all at once (Gather) or on first use (OnDemand, what rsdt,
-// mst and iglov use). It caches the Eq. 9 weights per camera position; not thread-safe.
+// are fetched from the map either all at once (Gather) or a terrain column at a time on first
+// use (OnDemand, what rsdt, mst and iglov use: one column look-up yields the column's occupied
+// voxels, so the empty cells of a thin terrain band cost nothing). It caches the Eq. 9 weights
+// per camera position; not thread-safe.
 //
 // Usage:
 //   auto local = vantage::LocalInformation::OnDemand(map, camera, radius);
@@ -69,9 +71,10 @@ class LocalInformation {
   // InformationMap::ForEachVoxelWithin query). Does not keep a reference to the map.
   static LocalInformation Gather(const InformationMap& map, const Eigen::Vector3d& center,
                                  double radius);
-  // Lazy: the same box of cells, each fetched from the map on first use (one hash look-up per
-  // cell, one column look-up per terrain column) — far cheaper than Gather when the queries
-  // touch a thin terrain band of a large box. Keeps a pointer to `map`, which must outlive it.
+  // Lazy: the same box of cells, fetched from the map a column at a time on first use (one
+  // column look-up, then one look-up per occupied voxel of the column inside the box) — far
+  // cheaper than Gather when the queries touch a thin terrain band of a large box. Keeps a
+  // pointer to `map`, which must outlive it (and must not change while this is in use).
   // Within the box (not only the ball) every cell is visible.
   static LocalInformation OnDemand(const InformationMap& map, const Eigen::Vector3d& center,
                                    double radius);
@@ -99,14 +102,23 @@ class LocalInformation {
                        const std::function<void(const Eigen::Vector3d&, double)>& f) const;
 
  private:
-  static constexpr int kUnknown = -2;  // cell / column not fetched yet (OnDemand)
   static constexpr int kEmpty = -1;
 
+  // Per local column: its cells are stored contiguously along z (index (y·nx + x)·nz + z), and
+  // [z_lo, z_hi] bounds its occupied cells (z_lo > z_hi: none in the box).
+  struct Column {
+    bool known = false;  // fetched (OnDemand) or gathered
+    int z_lo = 0, z_hi = -1;
+    double top = 0.0;  // highest occupied voxel-centre z of the whole map column, NaN if none
+  };
+
   void MakeBox(const InformationMap& map, const Eigen::Vector3d& center, double radius,
-               int initial_state);
-  int CellIndex(int x, int y, int z) const { return (z * dims_[1] + y) * dims_[0] + x; }
-  int Cell(int x, int y, int z) const;  // voxel index, kEmpty
-  std::optional<double> ColumnTop(int x, int y) const;
+               bool known);
+  int ColumnIndex(int x, int y) const { return y * dims_[0] + x; }
+  int CellIndex(int x, int y, int z) const { return ColumnIndex(x, y) * dims_[2] + z; }
+  // The column (x, y), fetched from the map first if needed (OnDemand).
+  const Column& FetchColumn(int x, int y) const;
+  void AddVoxel(int x, int y, int z, const Eigen::Vector3d& center, double distribution) const;
   double Weight(int voxel, const Eigen::Vector3d& camera) const;
   // Weight split in two for inner loops: make `camera` the cached one (once per query), then
   // the layer value of a voxel for it.
@@ -120,9 +132,8 @@ class LocalInformation {
   int key_origin_[3] = {0, 0, 0};                     // map key of local cell (0, 0, 0)
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  // centre of local cell (0, 0, 0)
   int dims_[3] = {0, 0, 0};
-  mutable std::vector<int> cells_;          // voxel index, kEmpty or kUnknown
-  mutable std::vector<double> column_top_;  // top voxel-centre z; NaN: none; kUnknown
-  mutable std::vector<char> column_known_;
+  mutable std::vector<int> cells_;  // voxel index or kEmpty
+  mutable std::vector<Column> columns_;
   mutable std::vector<Eigen::Vector3d> centers_;
   mutable std::vector<double> distribution_;  // I^D
   mutable std::vector<double> weighted_;      // cached layer value for camera_

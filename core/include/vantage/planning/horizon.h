@@ -95,6 +95,10 @@ struct StepGainModel {
                      Eigen::Vector3d* dradius) const;
 };
 
+// ∂p/∂x of one horizon variable: 3 rows, 1 or 2 columns, stored inline (no heap allocation in
+// the solvers' inner loops).
+using PointJacobianMatrix = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, 2>;
+
 // One landing point of the horizon as a function of its parameter block.
 struct HorizonVariable {
   std::shared_ptr<const StepGainModel> step;
@@ -103,7 +107,9 @@ struct HorizonVariable {
   int BlockSize() const { return circle >= 0 ? 1 : 2; }
   Eigen::Vector3d Point(const double* x) const;
   // Columns: ∂p/∂x_j, j < BlockSize().
-  Eigen::Matrix<double, 3, Eigen::Dynamic> Jacobian(const double* x) const;
+  PointJacobianMatrix Jacobian(const double* x) const;
+  // Point and Jacobian together (one sine/cosine pair); jacobian may be null.
+  Eigen::Vector3d PointAndJacobian(const double* x, PointJacobianMatrix* jacobian) const;
   double Gain(const double* x, double* gradient) const;
 };
 
