@@ -87,6 +87,21 @@ void ExpectMatchesBruteForce(const InformationMap& map, const BruteForceMap& ref
     const VoxelKey key = KeyOfCell(cell);
     ASSERT_EQ(map.Count(key), count);
     ASSERT_NEAR(map.Distribution(key), BruteForceMap::Distribution(counts, cell), 1e-12);
+    const Eigen::Vector3d camera(0.3, -0.2, 1.5);
+    ASSERT_DOUBLE_EQ(map.Weighted(camera, key), map.Distribution(key) * map.Fisher(camera, key));
+    // Empty neighbours (including cells emptied by removals and moves) read as empty.
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Cell n{std::get<0>(cell) + dx, std::get<1>(cell) + dy, std::get<2>(cell) + dz};
+          if (counts.count(n) != 0) continue;
+          const VoxelKey nk = KeyOfCell(n);
+          ASSERT_EQ(map.Count(nk), 0);
+          ASSERT_EQ(map.Distribution(nk), 0.0);
+          ASSERT_EQ(map.Weighted(camera, nk), 0.0);
+        }
+      }
+    }
   }
   std::set<std::uint64_t> seen;
   map.ForEachVoxel([&](const VoxelView& v) {

@@ -76,8 +76,11 @@ bool InformationMapOptions::IsValid(std::string* error) const {
 // Storage: voxels live in bricks of 8×8×2 cells (a flat hash map from the brick key to an
 // index into a brick array), so the 27-voxel neighbourhood of a count change touches at most 8
 // bricks (on average 1.25²·2 ≈ 3.1 lookups) instead of 27 hash lookups. For every *occupied* cell
-// the brick keeps N^D and the neighbourhood sums S1 = Σ N^D, S2 = Σ (N^D)² (Eq. 6-7); empty
-// cells hold zeros. A brick is released when its last voxel empties (indices are reused LIFO).
+// the brick keeps N^D and the neighbourhood sums S1 = Σ N^D, S2 = Σ (N^D)² (Eq. 6-7), and I^D
+// itself (Eq. 8) in a separate array, recomputed from the sums whenever they change: a point
+// query then reads one double (its cache line holds 8 cells' I^D, not 4 cells' sums) and needs
+// no square root or exponential. Empty cells hold zeros. A brick is released when its last
+// voxel empties (indices are reused LIFO).
 struct InformationMap::Impl {
   // Brick shape 8×8×2 cells: SLAM maps of terrain are wide and flat, so flat bricks waste
   // little memory on empty layers and keep the brick index small (cache resident).
@@ -94,6 +97,8 @@ struct InformationMap::Impl {
   };
   struct Brick {
     std::array<Cell, kBrickCells> cells{};
+    // I^D of each occupied cell (DistributionFromSums of its sums, bit for bit), 0 if empty.
+    std::array<double, kBrickCells> distribution{};
     std::uint64_t key = 0;      // packed brick coordinates
     std::int32_t occupied = 0;  // cells with count > 0 (0: the brick is free)
   };
@@ -146,6 +151,11 @@ struct InformationMap::Impl {
     const Cell& c = b->cells[Local(k.x, k.y, k.z)];
     return c.count > 0 ? &c : nullptr;
   }
+  // I^D at key k (0 for an empty voxel).
+  double StoredDistribution(const VoxelKey& k) const {
+    const Brick* b = FindBrick(k.x, k.y, k.z);
+    return b == nullptr ? 0.0 : b->distribution[Local(k.x, k.y, k.z)];
+  }
 
   Brick& GetOrCreateBrick(int x, int y, int z) {
     const std::uint64_t key = BrickKey(x, y, z);
@@ -163,8 +173,8 @@ struct InformationMap::Impl {
     return bricks[index];
   }
 
-  // Calls f(Cell&) for the in-range cells of the 3×3×3 neighbourhood of (x, y, z) that lie
-  // in existing bricks (the up to 2×2×2 bricks are looked up once each).
+  // Calls f(Cell&, double& distribution) for the in-range cells of the 3×3×3 neighbourhood of
+  // (x, y, z) that lie in existing bricks (the up to 2×2×2 bricks are looked up once each).
   template <typename F>
   void ForEachNeighbourCell(int x, int y, int z, F&& f) {
     const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, kMaxKey);
@@ -188,7 +198,10 @@ struct InformationMap::Impl {
         const int sy = (ny >> kXYBits) - by0;
         for (int nx = x0; nx <= x1; ++nx) {
           Brick* b = table[sz][sy][(nx >> kXYBits) - bx0];
-          if (b != nullptr) f(b->cells[Local(nx, ny, nz)]);
+          if (b != nullptr) {
+            const int local = Local(nx, ny, nz);
+            f(b->cells[local], b->distribution[local]);
+          }
         }
       }
     }
@@ -204,7 +217,7 @@ struct InformationMap::Impl {
     Cell& self = brick.cells[Local(x, y, z)];
     if (self.count == 0) {
       std::int64_t s1 = 0, s2 = 0;
-      ForEachNeighbourCell(x, y, z, [&](const Cell& c) {
+      ForEachNeighbourCell(x, y, z, [&](const Cell& c, double) {
         s1 += c.count;
         s2 += static_cast<std::int64_t>(c.count) * c.count;
       });
@@ -218,14 +231,16 @@ struct InformationMap::Impl {
     const std::int64_t new_count = old_count + delta;
     const std::int64_t ds2 = new_count * new_count - old_count * old_count;
     self.count = static_cast<std::int32_t>(new_count);
-    ForEachNeighbourCell(x, y, z, [&](Cell& c) {
+    ForEachNeighbourCell(x, y, z, [&](Cell& c, double& distribution) {
       if (c.count > 0) {
         c.s1 += delta;
         c.s2 += ds2;
+        distribution = DistributionFromSums(c.s1, c.s2);
       }
     });
     if (new_count == 0) {
       self = Cell{};
+      brick.distribution[Local(x, y, z)] = 0.0;
       --num_voxels;
       RemoveFromColumn(k);
       if (--brick.occupied == 0) {
@@ -410,8 +425,7 @@ int InformationMap::Count(const VoxelKey& key) const {
 }
 
 double InformationMap::Distribution(const VoxelKey& key) const {
-  const Impl::Cell* c = impl_->FindCell(key);
-  return c == nullptr ? 0.0 : DistributionFromSums(c->s1, c->s2);
+  return impl_->StoredDistribution(key);
 }
 
 double InformationMap::Fisher(const Eigen::Vector3d& camera, const VoxelKey& key) const {
@@ -419,10 +433,9 @@ double InformationMap::Fisher(const Eigen::Vector3d& camera, const VoxelKey& key
 }
 
 double InformationMap::Weighted(const Eigen::Vector3d& camera, const VoxelKey& key) const {
-  const Impl::Cell* c = impl_->FindCell(key);
-  if (c == nullptr) return 0.0;
-  return DistributionFromSums(c->s1, c->s2) *
-         FisherInformation(impl_->options.fisher, camera, impl_->CenterOf(key));
+  const double distribution = impl_->StoredDistribution(key);
+  if (distribution == 0.0) return 0.0;  // empty voxel (I^D > 0 for every occupied one)
+  return distribution * FisherInformation(impl_->options.fisher, camera, impl_->CenterOf(key));
 }
 
 double InformationMap::Weighted(const Eigen::Vector3d& camera, const VoxelView& v) const {
