@@ -10,23 +10,49 @@ regardless, because timings on shared machines are noisy and must never fail CI.
 """
 import argparse
 import json
+import subprocess
 import sys
 from pathlib import Path
 
 TO_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+CONTEXT_KEY = "__context__"  # baseline entry describing the machine and commit, not a benchmark
 
 
 def load(paths):
-    """name -> (cpu_time_ns, binary) of the non-aggregate, non-error benchmarks."""
-    rows = {}
+    """name -> (cpu_time_ns, binary) of the benchmarks that ran without error.
+
+    A benchmark run with repetitions counts with its median (Google Benchmark's "median"
+    aggregate, named by run_name), whether or not the single repetitions were reported.
+    """
+    rows, medians = {}, {}
     for p in paths:
         data = json.loads(Path(p).read_text())
         binary = Path(p).stem
         for b in data.get("benchmarks", []):
-            if b.get("run_type") == "aggregate" or b.get("error_occurred"):
+            if b.get("error_occurred"):
                 continue
-            rows[b["name"]] = (b["cpu_time"] * TO_NS[b.get("time_unit", "ns")], binary)
+            ns = b["cpu_time"] * TO_NS[b.get("time_unit", "ns")]
+            if b.get("run_type") == "aggregate":
+                if b.get("aggregate_name") == "median":
+                    medians[b.get("run_name", b["name"])] = (ns, binary)
+                continue
+            rows[b["name"]] = (ns, binary)
+    rows.update(medians)
     return rows
+
+
+def context(paths):
+    """What the baseline was measured on: Google Benchmark's context of the first file, the
+    git commit and the date."""
+    ctx = json.loads(Path(paths[0]).read_text()).get("context", {})
+    keep = {k: ctx[k] for k in ("date", "host_name", "num_cpus", "mhz_per_cpu", "load_avg",
+                                "library_build_type") if k in ctx}
+    try:
+        keep["git_sha"] = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True,
+                                         text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        keep["git_sha"] = "unknown"
+    return keep
 
 
 def fmt(ns):
@@ -45,14 +71,15 @@ def main():
     a = ap.parse_args()
     rows = load(a.results)
     if a.write_baseline:
-        Path(a.write_baseline).write_text(json.dumps(
-            {n: {"cpu_time_ns": t, "binary": b} for n, (t, b) in sorted(rows.items())},
-            indent=1) + "\n")
+        out = {CONTEXT_KEY: context(a.results)}
+        out.update({n: {"cpu_time_ns": t, "binary": b} for n, (t, b) in sorted(rows.items())})
+        Path(a.write_baseline).write_text(json.dumps(out, indent=1) + "\n")
         print(f"wrote {a.write_baseline} ({len(rows)} benchmarks)")
         return 0
     base = {}
     if Path(a.baseline).is_file():
-        base = {n: v["cpu_time_ns"] for n, v in json.loads(Path(a.baseline).read_text()).items()}
+        base = {n: v["cpu_time_ns"] for n, v in json.loads(Path(a.baseline).read_text()).items()
+                if n != CONTEXT_KEY}
     else:
         print(f"(no baseline {a.baseline}: nothing to compare)")
     width = max([len(n) for n in rows] + [9])
