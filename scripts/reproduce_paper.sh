@@ -9,15 +9,16 @@
 #                              [--set key=value]...   (passed to every run, e.g. a smoke test:
 #                                                      --set experiment.max_time=3)
 #
-# Repeat counts (defaults): mapping evaluation 5 (the paper's count, Sec. V-B); Sim2 3 per
-# planner, Sim1 1 per planner and offset, ablation 1 per solver x degree (the paper gives no
-# count; these keep the whole command near 15 min on 2 cores — raise them for tighter CIs).
+# Repeat counts (defaults): 5 seeds everywhere — per planner in Sim2, per planner and offset in
+# Sim1, per layer in the mapping evaluation, per solver x degree in the ablation. Five is the only
+# count the paper states ("after repeating the simulation five times", Sec. V-B); it gives each
+# CI four degrees of freedom, and the whole command about 10 min on 2 cores.
 # VANTAGE_BIN=path uses another vantage binary (with --skip-build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 sets=()
-jobs=2 out=results sim2_seeds=3 sim1_seeds=1 mapping_seeds=5 ablation_seeds=1 build=1
+jobs=2 out=results sim2_seeds=5 sim1_seeds=5 mapping_seeds=5 ablation_seeds=5 build=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --jobs) jobs=$2; shift 2 ;;
