@@ -1,7 +1,7 @@
 // The pieces of one planning step (paper Sec. IV-B/C), each on its own:
 //  * BM_SampleGridGain/voxels:N — Eq. 10 sampling + Eq. 12 gain of all (N_AP+1)(N_SP+1) = 209
 //    samples of one step (Table I), with a fresh on-demand local grid each time (as a planner's
-//    first step of a cycle), on the same one-layer terrain as vantage_planning_bench;
+//    first step of a cycle), on the same one-layer terrain as vantage_planning_bench (terrain_map.h);
 //  * BM_PolynomialFit/method/degree:n — Eq. 13-16, one circle's least-squares fit (19 samples,
 //    the factorisation shared by all circles is built outside the loop, as the planner does);
 //  * BM_BestPoint/method — Eq. 17-18 on one fitted degree-6 circle.
@@ -10,8 +10,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <numbers>
 #include <memory>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -19,37 +19,21 @@
 #include "vantage/planning/gain.h"
 #include "vantage/planning/polynomial.h"
 #include "vantage/planning/sampling.h"
+#include "terrain_map.h"
 
 namespace vantage {
 namespace {
 
 constexpr std::uint64_t kSeed = 42;
-constexpr int kMaxPointsPerVoxel = 4;
 
-// One layer of 0.4 m voxels on a square of side √N voxels centred on the origin, 1..4 points each.
 const InformationMap& Terrain(long num_voxels) {
-  static std::vector<std::pair<long, std::unique_ptr<InformationMap>>> cache;
+  static std::vector<std::pair<long, std::shared_ptr<InformationMap>>> cache;
   for (const auto& [n, map] : cache) {
     if (n == num_voxels) return *map;
   }
-  auto map = InformationMap::Create({});
-  if (!map.ok()) std::abort();
-  const double res = map->resolution();
-  const long side = std::lround(std::sqrt(static_cast<double>(num_voxels)));
-  std::mt19937_64 rng(kSeed);
-  std::uniform_int_distribution<int> count(1, kMaxPointsPerVoxel);
-  PointId id = 0;
-  for (long i = 0; i < side; ++i) {
-    for (long j = 0; j < side; ++j) {
-      const double x = (static_cast<double>(i - side / 2) + 0.5) * res;
-      const double y = (static_cast<double>(j - side / 2) + 0.5) * res;
-      const int n = count(rng);
-      for (int k = 0; k < n; ++k) {
-        if (!map->Insert(id++, {x + 0.05 * k, y, 0.1 + 0.05 * k}).ok()) std::abort();
-      }
-    }
-  }
-  cache.emplace_back(num_voxels, std::make_unique<InformationMap>(std::move(*map)));
+  auto map = bench::MakeTerrainMap(num_voxels);
+  if (!map) std::abort();
+  cache.emplace_back(num_voxels, std::move(map));
   return *cache.back().second;
 }
 

@@ -16,35 +16,13 @@
 #include "vantage/planning/planners.h"
 #include "vantage/solvers/logging.h"
 #include "vantage/solvers/registry.h"
+#include "terrain_map.h"
 
 namespace vantage {
 namespace {
 
-constexpr std::uint64_t kMapSeed = 42;
-constexpr int kMaxPointsPerVoxel = 4;
 constexpr double kStepLength = 0.3;  // [m] between predicted positions
 constexpr int kHorizon = 6;
-
-std::shared_ptr<InformationMap> MakeTerrain(long num_voxels) {
-  auto map = InformationMap::Create({});
-  if (!map.ok()) return nullptr;
-  const double res = map->resolution();
-  const long side = static_cast<long>(std::llround(std::sqrt(static_cast<double>(num_voxels))));
-  std::mt19937_64 rng(kMapSeed);
-  std::uniform_int_distribution<int> count(1, kMaxPointsPerVoxel);
-  PointId id = 0;
-  for (long i = 0; i < side; ++i) {
-    for (long j = 0; j < side; ++j) {
-      const double x = (static_cast<double>(i - side / 2) + 0.5) * res;
-      const double y = (static_cast<double>(j - side / 2) + 0.5) * res;
-      const int n = count(rng);
-      for (int k = 0; k < n; ++k) {
-        if (!map->Insert(id++, {x + 0.05 * k, y, 0.1 + 0.05 * k}).ok()) return nullptr;
-      }
-    }
-  }
-  return std::make_shared<InformationMap>(std::move(*map));
-}
 
 PlanningInput Input(const InformationMap* map) {
   PlanningInput in;
@@ -75,7 +53,7 @@ int main(int argc, char** argv) {
   InitLogging(argv[0]);
   benchmark::Initialize(&argc, argv);
   for (long n : {10000L, 100000L, 1000000L}) {
-    std::shared_ptr<InformationMap> map = MakeTerrain(n);
+    std::shared_ptr<InformationMap> map = bench::MakeTerrainMap(n);
     if (!map) return 1;
     const std::string suffix = "/voxels:" + std::to_string(n);
     for (const char* solver : {"gd", "nlopt-lbfgs"}) {
