@@ -466,8 +466,18 @@ void InformationMap::ForEachVoxelWithin(const Eigen::Vector3d& center, double ra
   const auto [x0, x1] = impl_->KeyRange(center.x(), radius);
   const auto [y0, y1] = impl_->KeyRange(center.y(), radius);
   const auto [z0, z1] = impl_->KeyRange(center.z(), radius);
+  // Walk the box (one look-up per brick it overlaps, then its cells) or scan every stored
+  // brick, whichever visits fewer cells; a look-up costs about as much as checking
+  // kLookupCostInCells cells. (Comparing box cells with occupied voxels instead scanned a whole
+  // one-layer 1e5-voxel map for a 10 m ball: 3.5x slower than the box.)
+  constexpr double kLookupCostInCells = 16.0;
+  constexpr int kXYB = Impl::kXYBits, kZB = Impl::kZBits;
   const double box_cells = double(x1 - x0 + 1) * double(y1 - y0 + 1) * double(z1 - z0 + 1);
-  if (box_cells > static_cast<double>(impl_->num_voxels)) {
+  const double box_bricks = double((x1 >> kXYB) - (x0 >> kXYB) + 1) *
+                            double((y1 >> kXYB) - (y0 >> kXYB) + 1) *
+                            double((z1 >> kZB) - (z0 >> kZB) + 1);
+  const double stored_cells = double(impl_->bricks.size()) * Impl::kBrickCells;
+  if (box_bricks * kLookupCostInCells + box_cells > stored_cells) {
     impl_->ForEachOccupied(visit);
     return;
   }

@@ -128,10 +128,10 @@ class InformationMap {
   double Weighted(const Eigen::Vector3d& camera, const VoxelView& v) const;
 
   // Calls f for every occupied voxel whose centre lies within `radius` of `center`
-  // (S_np of Eq. 12). Cost proportional to min(voxels in the ball's bounding box, occupied
-  // voxels). Order: deterministic for a given sequence of updates (bricks of the box z, y, x
-  // then cells z, y, x; ForEachVoxel order when the box has more cells than the map has
-  // voxels). Nothing for a non-finite center or a negative / non-finite radius.
+  // (S_np of Eq. 12). Cost proportional to min(cells and bricks of the ball's bounding box,
+  // cells of the stored bricks). Order: deterministic for a given sequence of updates (bricks
+  // of the box z, y, x then cells z, y, x; ForEachVoxel order when scanning the stored bricks
+  // is cheaper). Nothing for a non-finite center or a negative / non-finite radius.
   void ForEachVoxelWithin(const Eigen::Vector3d& center, double radius,
                           const std::function<void(const VoxelView&)>& f) const;
   // Calls f for every occupied voxel (order unspecified but deterministic for a given
