@@ -59,7 +59,7 @@ struct HugePageAllocator {
     return static_cast<T*>(::operator new(bytes));
   }
 
-  void deallocate(T* p, std::size_t n) noexcept {
+  void deallocate(T* p, [[maybe_unused]] std::size_t n) noexcept {
 #if defined(VANTAGE_MAP_HUGE_PAGES)
     if (n * sizeof(T) >= kHugePageBytes) {
       ::munmap(p, RoundUp(n * sizeof(T)));
