@@ -1,7 +1,8 @@
 // The pieces of one planning step (paper Sec. IV-B/C), each on its own:
 //  * BM_SampleGridGain/voxels:N — Eq. 10 sampling + Eq. 12 gain of all (N_AP+1)(N_SP+1) = 209
 //    samples of one step (Table I), with a fresh on-demand local grid each time (as a planner's
-//    first step of a cycle), on the same one-layer terrain as vantage_planning_bench (terrain_map.h);
+//    first step of a cycle), on the same one-layer terrain as vantage_planning_bench
+//    (terrain_map.h);
 //  * BM_PolynomialFit/method/degree:n — Eq. 13-16, one circle's least-squares fit (19 samples,
 //    the factorisation shared by all circles is built outside the loop, as the planner does);
 //  * BM_BestPoint/method — Eq. 17-18 on one fitted degree-6 circle.
@@ -15,11 +16,11 @@
 #include <random>
 #include <vector>
 
+#include "terrain_map.h"
 #include "vantage/map/information_map.h"
 #include "vantage/planning/gain.h"
 #include "vantage/planning/polynomial.h"
 #include "vantage/planning/sampling.h"
-#include "terrain_map.h"
 
 namespace vantage {
 namespace {
@@ -67,7 +68,8 @@ std::vector<double> ProfileValues(const std::vector<double>& theta) {
   std::uniform_real_distribution<double> noise(0.0, 0.05);
   std::vector<double> v;
   for (double t : theta) {
-    v.push_back(std::exp(-2.0 * (t - 0.7) * (t - 0.7)) * (1.0 - std::abs(t) / std::numbers::pi) + noise(rng));
+    v.push_back(std::exp(-2.0 * (t - 0.7) * (t - 0.7)) * (1.0 - std::abs(t) / std::numbers::pi) +
+                noise(rng));
   }
   return v;
 }

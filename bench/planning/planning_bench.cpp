@@ -12,11 +12,11 @@
 #include <memory>
 #include <random>
 
+#include "terrain_map.h"
 #include "vantage/map/information_map.h"
 #include "vantage/planning/planners.h"
 #include "vantage/solvers/logging.h"
 #include "vantage/solvers/registry.h"
-#include "terrain_map.h"
 
 namespace vantage {
 namespace {

@@ -322,7 +322,8 @@ TEST(InformationMap, ColumnKeysListTheOccupiedVoxelsOfAColumn) {
   InformationMap map = MakeMap(0.4);
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> u(-1.5, 1.5);
-  for (PointId id = 0; id < 600; ++id) ASSERT_TRUE(map.Insert(id, {u(rng), u(rng), 2 * u(rng)}).ok());
+  for (PointId id = 0; id < 600; ++id)
+    ASSERT_TRUE(map.Insert(id, {u(rng), u(rng), 2 * u(rng)}).ok());
   for (PointId id = 0; id < 600; id += 4) ASSERT_TRUE(map.Remove(id).ok());
   for (PointId id = 1; id < 600; id += 7) {
     if (id % 4 == 0) continue;  // removed above
@@ -332,8 +333,8 @@ TEST(InformationMap, ColumnKeysListTheOccupiedVoxelsOfAColumn) {
   map.ForEachVoxel([&](const VoxelView& v) { expected[{v.key.x, v.key.y}].push_back(v.key.z); });
   ASSERT_GT(expected.size(), 20u);
   for (auto& [xy, zs] : expected) {
-    const auto span = map.ColumnKeys(static_cast<std::uint16_t>(xy.first),
-                                     static_cast<std::uint16_t>(xy.second));
+    const auto span =
+        map.ColumnKeys(static_cast<std::uint16_t>(xy.first), static_cast<std::uint16_t>(xy.second));
     std::vector<int> got(span.begin(), span.end());
     std::sort(got.begin(), got.end());
     std::sort(zs.begin(), zs.end());
@@ -342,8 +343,8 @@ TEST(InformationMap, ColumnKeysListTheOccupiedVoxelsOfAColumn) {
   const VoxelKey far = *map.KeyOf({50.0, 50.0, 0.0});
   EXPECT_TRUE(map.ColumnKeys(far.x, far.y).empty());
   map.Clear();
-  EXPECT_TRUE(map.ColumnKeys(expected.begin()->first.first, expected.begin()->first.second)
-                  .empty());
+  EXPECT_TRUE(
+      map.ColumnKeys(expected.begin()->first.first, expected.begin()->first.second).empty());
 }
 
 TEST(InformationMap, DeterministicIterationOrder) {

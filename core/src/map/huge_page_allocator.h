@@ -8,8 +8,9 @@
 // touch, so every 2 MiB of them faults in as one huge page when THP is enabled ("always" or
 // "madvise"). Memory recycled by malloc would already be faulted in as 4 KiB pages, which the
 // advice does not change (measured: a 1e6-voxel query took 109 ns after other benchmarks had
-// freed memory, against 31 ns on fresh memory). Smaller blocks, and every block off Linux, use
-// ordinary operator new (also under AddressSanitizer, see below). Behaviour is identical either way; only speed differs.
+// freed memory, against 31 ns on fresh memory). Smaller blocks, every block off Linux and
+// every block under AddressSanitizer (see below) use ordinary operator new. Behaviour is
+// identical either way; only speed differs.
 
 #include <cstddef>
 #include <cstdint>
@@ -44,8 +45,8 @@ struct HugePageAllocator {
       const std::size_t rounded = RoundUp(bytes);
       // Over-map by one huge page, then trim to a 2 MiB-aligned range.
       const std::size_t mapped = rounded + kHugePageBytes;
-      void* raw = ::mmap(nullptr, mapped, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1,
-                         0);
+      void* raw =
+          ::mmap(nullptr, mapped, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
       if (raw == MAP_FAILED) throw std::bad_alloc();
       const auto begin = reinterpret_cast<std::uintptr_t>(raw);
       const std::uintptr_t aligned = (begin + kHugePageBytes - 1) & ~(kHugePageBytes - 1);

@@ -512,7 +512,7 @@ void InformationMap::ForEachVoxel(const std::function<void(const VoxelView&)>& f
 }
 
 std::span<const std::uint16_t> InformationMap::ColumnKeys(std::uint16_t kx,
-                                                           std::uint16_t ky) const {
+                                                          std::uint16_t ky) const {
   const std::vector<std::uint16_t>* column = impl_->columns.Find(PackColumn(kx, ky));
   if (column == nullptr) return {};
   return {column->data(), column->size()};

@@ -289,8 +289,8 @@ SampleGrid EvaluateSampleGrid(const LocalInformation& local, const Eigen::Vector
   for (double theta : g.angles) directions.push_back(SampleOffset(1.0, theta, motion_yaw));
   for (int i = 0; i < g.num_circles; ++i) {
     for (int j = 0; j < g.points_per_circle; ++j) {
-      const Eigen::Vector2d xy = camera.head<2>() + g.radii[static_cast<size_t>(i)] *
-                                                        directions[static_cast<size_t>(j)];
+      const Eigen::Vector2d xy =
+          camera.head<2>() + g.radii[static_cast<size_t>(i)] * directions[static_cast<size_t>(j)];
       const Eigen::Vector3d p(xy.x(), xy.y(),
                               LandingHeight(local, xy.x(), xy.y(), ground_height, options));
       const double s = local.NeighborhoodInformation(camera, p, options.neighborhood_radius);

@@ -56,44 +56,32 @@ double StepGainModel::Gain(double theta, double radius, int circle, double* dthe
   return (1.0 - w) * f0 + w * f1;
 }
 
-Eigen::Vector3d StepGainModel::Point(double theta, double radius) const {
+Eigen::Vector3d StepGainModel::Point(double theta, double radius, Eigen::Vector3d* dtheta,
+                                     Eigen::Vector3d* dradius) const {
   const double a = motion_yaw + theta;
-  return {camera.x() + radius * std::cos(a), camera.y() + radius * std::sin(a), landing_height};
-}
-
-void StepGainModel::PointJacobian(double theta, double radius, Eigen::Vector3d* dtheta,
-                                  Eigen::Vector3d* dradius) const {
-  const double a = motion_yaw + theta;
-  if (dtheta != nullptr) *dtheta = {-radius * std::sin(a), radius * std::cos(a), 0.0};
-  if (dradius != nullptr) *dradius = {std::cos(a), std::sin(a), 0.0};
+  const double c = std::cos(a), s = std::sin(a);
+  if (dtheta != nullptr) *dtheta = {-radius * s, radius * c, 0.0};
+  if (dradius != nullptr) *dradius = {c, s, 0.0};
+  return {camera.x() + radius * c, camera.y() + radius * s, landing_height};
 }
 
 // ---- HorizonVariable --------------------------------------------------------------------------
 
-Eigen::Vector3d HorizonVariable::Point(const double* x) const {
-  return step->Point(x[0], circle >= 0 ? radius : x[1]);
+Eigen::Vector3d HorizonVariable::Point(const double* x, PointJacobianMatrix* jacobian) const {
+  const double r = circle >= 0 ? radius : x[1];
+  if (jacobian == nullptr) return step->Point(x[0], r);
+  Eigen::Vector3d dtheta, dradius;
+  const Eigen::Vector3d p = step->Point(x[0], r, &dtheta, circle < 0 ? &dradius : nullptr);
+  jacobian->resize(3, BlockSize());
+  jacobian->col(0) = dtheta;
+  if (circle < 0) jacobian->col(1) = dradius;
+  return p;
 }
 
 PointJacobianMatrix HorizonVariable::Jacobian(const double* x) const {
-  PointJacobianMatrix j(3, BlockSize());
-  Eigen::Vector3d dt, dr;
-  step->PointJacobian(x[0], circle >= 0 ? radius : x[1], &dt, &dr);
-  j.col(0) = dt;
-  if (circle < 0) j.col(1) = dr;
+  PointJacobianMatrix j;
+  Point(x, &j);
   return j;
-}
-
-Eigen::Vector3d HorizonVariable::PointAndJacobian(const double* x,
-                                                  PointJacobianMatrix* jacobian) const {
-  const double r = circle >= 0 ? radius : x[1];
-  const double a = step->motion_yaw + x[0];
-  const double c = std::cos(a), s = std::sin(a);
-  if (jacobian != nullptr) {
-    jacobian->resize(3, BlockSize());
-    jacobian->col(0) << -r * s, r * c, 0.0;  // ∂p/∂θ, as StepGainModel::PointJacobian
-    if (circle < 0) jacobian->col(1) << c, s, 0.0;
-  }
-  return {step->camera.x() + r * c, step->camera.y() + r * s, step->landing_height};
 }
 
 double HorizonVariable::Gain(const double* x, double* gradient) const {
@@ -158,16 +146,19 @@ bool SmoothnessTerm::EvaluateResiduals(const double* const* blocks, double* resi
   static constexpr double kWeights[3] = {1.0, -2.0, 1.0};
   const int offset = fixed_first_ ? 1 : 0;
   Eigen::Vector3d r = fixed_first_ ? Eigen::Vector3d(*fixed_first_) : Eigen::Vector3d::Zero();
+  std::array<PointJacobianMatrix, 3> point_jacobians;  // at most three variables
   for (size_t k = 0; k < variables_.size(); ++k) {
-    r += kWeights[k + static_cast<size_t>(offset)] * variables_[k].Point(blocks[k]);
+    const bool need_jacobian = jacobians != nullptr && jacobians[k] != nullptr;
+    r += kWeights[k + static_cast<size_t>(offset)] *
+         variables_[k].Point(blocks[k], need_jacobian ? &point_jacobians[k] : nullptr);
   }
   r *= sqrt_lambda_;
   for (int i = 0; i < 3; ++i) residuals[i] = r[i];
   if (jacobians != nullptr) {
     for (size_t k = 0; k < variables_.size(); ++k) {
       if (jacobians[k] == nullptr) continue;
-      const PointJacobianMatrix j = sqrt_lambda_ * kWeights[k + static_cast<size_t>(offset)] *
-                                    variables_[k].Jacobian(blocks[k]);
+      const PointJacobianMatrix j =
+          sqrt_lambda_ * kWeights[k + static_cast<size_t>(offset)] * point_jacobians[k];
       for (int row = 0; row < 3; ++row) {
         for (int col = 0; col < j.cols(); ++col) {
           jacobians[k][row * j.cols() + col] = j(row, col);  // row-major
@@ -188,7 +179,7 @@ bool SmoothnessTerm::Evaluate(const double* const* blocks, double* value,
   for (size_t k = 0; k < variables_.size(); ++k) {
     const bool need_jacobian = gradients != nullptr && gradients[k] != nullptr;
     d += kWeights[k + static_cast<size_t>(offset)] *
-         variables_[k].PointAndJacobian(blocks[k], need_jacobian ? &jacobians[k] : nullptr);
+         variables_[k].Point(blocks[k], need_jacobian ? &jacobians[k] : nullptr);
   }
   const double lambda = sqrt_lambda_ * sqrt_lambda_;
   *value = lambda * d.squaredNorm();
@@ -196,8 +187,7 @@ bool SmoothnessTerm::Evaluate(const double* const* blocks, double* value,
     for (size_t k = 0; k < variables_.size(); ++k) {
       if (gradients[k] == nullptr) continue;
       const Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 2, 1> g =
-          2.0 * lambda * kWeights[k + static_cast<size_t>(offset)] *
-          (jacobians[k].transpose() * d);
+          2.0 * lambda * kWeights[k + static_cast<size_t>(offset)] * (jacobians[k].transpose() * d);
       for (int c = 0; c < g.size(); ++c) gradients[k][c] = g(c);
     }
   }

@@ -112,8 +112,7 @@ class LocalInformation {
     double top = 0.0;  // highest occupied voxel-centre z of the whole map column, NaN if none
   };
 
-  void MakeBox(const InformationMap& map, const Eigen::Vector3d& center, double radius,
-               bool known);
+  void MakeBox(const InformationMap& map, const Eigen::Vector3d& center, double radius, bool known);
   int ColumnIndex(int x, int y) const { return y * dims_[0] + x; }
   int CellIndex(int x, int y, int z) const { return ColumnIndex(x, y) * dims_[2] + z; }
   // The column (x, y), fetched from the map first if needed (OnDemand).

@@ -89,10 +89,9 @@ struct StepGainModel {
   // F at (θ, r) — on circle `circle` when circle >= 0 (r ignored), else interpolated in r —
   // and optionally ∂F/∂θ, ∂F/∂r (0 for a fixed circle).
   double Gain(double theta, double radius, int circle, double* dtheta, double* dradius) const;
-  Eigen::Vector3d Point(double theta, double radius) const;
-  // ∂p/∂θ and ∂p/∂r.
-  void PointJacobian(double theta, double radius, Eigen::Vector3d* dtheta,
-                     Eigen::Vector3d* dradius) const;
+  // The landing point at (θ, r) and optionally ∂p/∂θ, ∂p/∂r (one sine/cosine pair).
+  Eigen::Vector3d Point(double theta, double radius, Eigen::Vector3d* dtheta = nullptr,
+                        Eigen::Vector3d* dradius = nullptr) const;
 };
 
 // ∂p/∂x of one horizon variable: 3 rows, 1 or 2 columns, stored inline (no heap allocation in
@@ -105,11 +104,9 @@ struct HorizonVariable {
   int circle = -1;      // kAngle: the fixed circle; kAngleAndRadius: -1
   double radius = 0.0;  // kAngle: r_{circle}
   int BlockSize() const { return circle >= 0 ? 1 : 2; }
-  Eigen::Vector3d Point(const double* x) const;
-  // Columns: ∂p/∂x_j, j < BlockSize().
+  // The point and optionally its Jacobian (columns ∂p/∂x_j, j < BlockSize()).
+  Eigen::Vector3d Point(const double* x, PointJacobianMatrix* jacobian = nullptr) const;
   PointJacobianMatrix Jacobian(const double* x) const;
-  // Point and Jacobian together (one sine/cosine pair); jacobian may be null.
-  Eigen::Vector3d PointAndJacobian(const double* x, PointJacobianMatrix* jacobian) const;
   double Gain(const double* x, double* gradient) const;
 };
 
