@@ -18,5 +18,8 @@ case "$kind" in
   *) echo "build.sh: unknown build kind '$kind' (release|asan)" >&2; exit 2 ;;
 esac
 
+# ccache, where installed, makes rebuilds in other worktrees/build dirs cheap (not required).
+if command -v ccache >/dev/null 2>&1; then args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+
 cmake -S . -B "build/$kind" "${args[@]}" -DVANTAGE_WARNINGS_AS_ERRORS=$werror "$@" >/dev/null
 cmake --build "build/$kind" -j "$jobs"

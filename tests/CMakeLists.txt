@@ -1,8 +1,9 @@
 # GoogleTest suite, run through ctest. One executable per module (tests/<module>/).
 find_package(GTest REQUIRED)
 
-set(VANTAGE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
-    "The project's shared/ folder (paper, reference trajectories)")
+# Reference trajectories vendored into the repository (tests/data/trajectories/README.md), so a
+# fresh clone tests on its own.
+set(VANTAGE_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # Test main: initialises glog (Debian's Ceres needs it) before running the tests.
 add_library(vantage_test_main STATIC common/test_main.cpp)
@@ -18,7 +19,7 @@ function(vantage_add_test name)
   vantage_target_options(${name})
   target_link_libraries(${name} PRIVATE vantage_test_main ${ARG_LIBS})
   target_compile_definitions(${name} PRIVATE
-    VANTAGE_SHARED_DIR="${VANTAGE_SHARED_DIR}"
+    VANTAGE_TEST_DATA_DIR="${VANTAGE_TEST_DATA_DIR}"
     VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()

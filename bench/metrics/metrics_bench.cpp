@@ -19,7 +19,7 @@ struct Fr2Desk {
 };
 
 Fr2Desk LoadFr2Desk(benchmark::State& state) {
-  const std::string dir = std::string(VANTAGE_SHARED_DIR) + "/data/trajectories/";
+  const std::string dir = std::string(VANTAGE_TEST_DATA_DIR) + "/trajectories/";
   StatusOr<StampedTrajectory> ref = ReadTumTrajectory(dir + "fr2_desk_groundtruth.txt");
   StatusOr<StampedTrajectory> est = ReadTumTrajectory(dir + "fr2_desk_ORB.txt");
   Fr2Desk data;

@@ -1,12 +1,12 @@
 # Metrics tests: trajectory I/O, association, alignment, APE/RPE against evo's reference
-# numbers and properties on the real trajectories in ${VANTAGE_SHARED_DIR}/data/trajectories.
+# numbers and properties on the real trajectories in ${VANTAGE_TEST_DATA_DIR}/trajectories.
 vantage_add_test(vantage_metrics_tests
   SOURCES trajectory_io_test.cpp association_test.cpp alignment_test.cpp pose_error_test.cpp
   LIBS vantage::core)
 
 # The `vantage ape` / `vantage rpe` CLI end to end: evo's fr1/xyz SE(3) rmse, JSON output and a
 # clear failure on bad input.
-set(_traj ${VANTAGE_SHARED_DIR}/data/trajectories)
+set(_traj ${VANTAGE_TEST_DATA_DIR}/trajectories)
 add_test(NAME metrics_cli_ape_se3
          COMMAND vantage ape tum ${_traj}/freiburg1_xyz-groundtruth.txt
                  ${_traj}/freiburg1_xyz-rgbdslam.txt -a)

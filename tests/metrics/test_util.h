@@ -1,5 +1,5 @@
 #pragma once
-// Shared helpers of the metrics tests: paths of the real trajectories in the shared data folder
+// Shared helpers of the metrics tests: paths of the real trajectories vendored in tests/data/
 // and small temporary files.
 
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 namespace vantage::testing_util {
 
 inline std::string DataPath(const std::string& file) {
-  return std::string(VANTAGE_SHARED_DIR) + "/data/trajectories/" + file;
+  return std::string(VANTAGE_TEST_DATA_DIR) + "/trajectories/" + file;
 }
 
 // A fresh file under gtest's temp dir, named after the running test, holding `content`.
