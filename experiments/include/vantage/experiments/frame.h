@@ -2,12 +2,18 @@
 // What the simulated RGB-D camera hands to the SLAM front end, and what the SLAM hands back.
 //
 // The simulator (vantage/experiments/sim/) renders landmarks into Frames; the SLAM estimator
-// (vantage/experiments/slam/) consumes Frames and never sees ground truth. A Feature's
-// `match_id` stands for the descriptor match a real front end would make: normally the id of
-// the landmark that produced it, for a small configured fraction a wrong one.
+// (vantage/experiments/slam/) consumes Frames and never sees ground truth. A Feature is what
+// an ORB front end (ORB-SLAM2's ORBextractor) gives per keypoint: the keypoint position at
+// full resolution, the pyramid level it was detected at, a 256-bit binary descriptor and the
+// registered depth. There is no landmark identity in a Feature: the SLAM must associate
+// features with its map points by projection search and descriptor distance, as ORB-SLAM2
+// does (the simulator keeps the true landmark of each feature for evaluation only).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
+#include <bit>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -33,10 +39,31 @@ struct CameraIntrinsics {
   }
 };
 
+// The image pyramid of the feature extractor. Defaults: ORB-SLAM2's ORBextractor settings
+// (Examples/RGB-D/TUM1.yaml: nLevels 8, scaleFactor 1.2). Level o is the image scaled by
+// 1/scale_factor^o; a keypoint found there has size patch_size·scale_factor^o px at full
+// resolution (ORB's PATCH_SIZE = 31).
+struct FeaturePyramid {
+  int levels = 8;
+  double scale_factor = 1.2;
+  double patch_size = 31.0;  // [px]
+
+  double Scale(int octave) const { return std::pow(scale_factor, octave); }
+};
+
+// A 256-bit binary descriptor (the size of ORB's).
+using Descriptor = std::array<std::uint64_t, 4>;
+
+inline int HammingDistance(const Descriptor& a, const Descriptor& b) {
+  return std::popcount(a[0] ^ b[0]) + std::popcount(a[1] ^ b[1]) + std::popcount(a[2] ^ b[2]) +
+         std::popcount(a[3] ^ b[3]);
+}
+
 struct Feature {
-  std::uint64_t match_id = 0;  // front-end association (landmark id; may be wrong)
-  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // noisy [px]
-  double depth = 0.0;  // noisy depth along z [m]; <= 0 when the sensor gave none
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // keypoint at full resolution [px]
+  double depth = 0.0;  // registered depth along z [m]; <= 0 when the sensor gave none
+  int octave = 0;      // pyramid level of detection, 0 <= octave < FeaturePyramid::levels
+  Descriptor descriptor{};
 };
 
 struct Frame {
@@ -44,7 +71,7 @@ struct Frame {
   double time = 0.0;  // [s]
   std::vector<Feature> features;
   // Gimbal encoder reading (yaw, pitch relative to the base, [rad]) at exposure — a real
-  // robot knows its gimbal angles; the SLAM may use them for its motion prior.
+  // robot knows its gimbal angles; the SLAM may use them for an optional motion prior.
   double gimbal_yaw = 0.0;
   double gimbal_pitch = 0.0;
 };
