@@ -24,9 +24,16 @@ camera:
   max_range: 10.0             # maximum sensor range [m] (Table I)
   rate: 15.0                  # frame rate [Hz] (a typical RGB-D rate; not in the paper)
   max_features: 1000          # features per frame (ORB-SLAM2's default nFeatures)
-  pixel_noise_variance: 0.25  # δp² [px²] (Sec. V-B)
-  depth_noise_coefficient: 1.425e-3  # σ_z = c·z² [1/m] (Sec. V-B: 1.425e-6 z², mm)
-  wrong_association_fraction: 0.01   # fraction of features matched to a wrong landmark
+  # Keypoint position noise at pyramid level 0 (× 1.2^level): a part fixed per landmark and
+  # level, and a part fresh per frame; 0.4² + 0.3² = the paper's δp² = 0.25 px² (Sec. V-B).
+  pixel_noise_persistent: 0.4  # [px]
+  pixel_noise_frame: 0.3       # [px]
+  # Kinect-type disparity noise (f_d = 580 px, b_d = 7.5 cm, 1/8 px steps): with these the
+  # total depth σ is the paper's δz = 1.425e-3·z² m (Sec. V-B; Khoshelham & Elberink 2012).
+  disparity_noise_persistent: 0.0355  # [px], fixed per landmark
+  disparity_noise_frame: 0.0355       # [px], fresh per frame
+  descriptor_flip: 0.05        # per-bit flip probability of an observed ORB descriptor
+  descriptor_flip_blur: 0.10   # added flip probability per 3 px of motion blur
   exposure_time: 0.005        # [s], sets motion blur (docs/simulation.md)
   detection_repeatability: 0.8  # correlation of a landmark's detection across frames
 
@@ -35,8 +42,10 @@ gimbal:
   max_rate: 2.0               # joint rate limit [rad/s], both axes
   max_accel: 8.0              # joint acceleration limit [rad/s²], both axes
   initial_pitch_deg: 11.5     # initial depression of the optical axis [deg]
+  encoder_bits: 14            # joint encoder resolution 2π/2^bits (AS5048A: 14 bit); 0 = exact
 
 slam:
+  gimbal_motion_prior: false  # predict gimbal turns from the encoders (ORB-SLAM2 does not)
   min_inliers: 30             # tracking is lost below this many inliers (issue default)
   ba_window_size: 5           # keyframes in the local bundle adjustment
   pixel_sigma: 0.5            # pixel noise the estimator assumes [px] (√δp², Sec. V-B)

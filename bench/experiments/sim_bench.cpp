@@ -1,5 +1,5 @@
-// Simulator cost: one 15 Hz camera frame of Sim2 (rough grass, ~1300 landmarks in the frustum,
-// ~300 detected) including the 100 Hz robot/gimbal steps in between, the observer alone, and
+// Simulator cost: one 15 Hz camera frame of Sim2 (rough grass; counters: landmarks generated,
+// in the frustum and pyramid range, detected, kept) including the 100 Hz robot/gimbal steps in between, the observer alone, and
 // a whole 100 m Sim2 run (1496 frames, 99.7 s of simulated time).
 //
 //   build/release/bench/experiments/vantage_sim_bench --benchmark_format=json
@@ -42,7 +42,7 @@ const Sim2& LoadSim2() {
 void BM_Sim2Frame(benchmark::State& state) {
   const Sim2& s = LoadSim2();
   std::unique_ptr<Simulator> sim;
-  double in_frustum = 0, detected = 0, frames = 0;
+  double generated = 0, in_frustum = 0, detected = 0, kept = 0, frames = 0;
   for (auto _ : state) {
     if (!sim || sim->Done()) {
       state.PauseTiming();
@@ -52,12 +52,16 @@ void BM_Sim2Frame(benchmark::State& state) {
     }
     StatusOr<SimulatedFrame> f = sim->NextFrame();
     benchmark::DoNotOptimize(f);
+    generated += f->observation.summary.generated;
     in_frustum += f->observation.summary.in_frustum;
     detected += f->observation.summary.detected;
+    kept += f->observation.summary.kept;
     ++frames;
   }
+  state.counters["generated"] = generated / frames;
   state.counters["in_frustum"] = in_frustum / frames;
   state.counters["detected"] = detected / frames;
+  state.counters["kept"] = kept / frames;
 }
 BENCHMARK(BM_Sim2Frame)->Unit(benchmark::kMillisecond);
 

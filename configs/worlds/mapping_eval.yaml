@@ -6,9 +6,6 @@ world:
   seed: 3
   bounds: {min: [-15, -15], max: [21, 15]}
   background: textureless
-  surfaces:
-    grass: {density: 20.0, texture: [0.5, 1.0]}
-    textureless: {density: 0.3, texture: [0.05, 0.3]}
   terrain: {type: flat}
   regions:
     - {name: grass_left, surface: grass, priority: 1,

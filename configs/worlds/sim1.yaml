@@ -12,9 +12,6 @@ world:
   seed: 1
   bounds: {min: [-25, -18], max: [25, 18]}
   background: grass
-  surfaces:
-    grass: {density: 20.0, texture: [0.5, 1.0]}
-    textureless: {density: 0.3, texture: [0.05, 0.3]}
   terrain: {type: flat}
   regions:
     - {name: pool_west, surface: water, priority: 1,

@@ -8,9 +8,6 @@ world:
   seed: 2
   bounds: {min: [-32, -20], max: [32, 20]}
   background: grass
-  surfaces:
-    grass: {density: 20.0, texture: [0.5, 1.0]}
-    textureless: {density: 0.3, texture: [0.05, 0.3]}
   terrain: {type: rough, base_height: 0.0, amplitude: 0.1, wavelength: 8.0, components: 6}
   regions:
     - {name: puddle_1, surface: water, priority: 1, disc: {center: [-8, -9.8], radius: 2.0}}
@@ -21,7 +18,7 @@ world:
     - {name: puddle_5, surface: water, priority: 1, disc: {center: [-16, -1], radius: 1.5}}
   objects:
     - {name: centre_tree, type: tree, position: [0, 0], trunk_radius: 0.25, trunk_height: 2.5,
-       crown_radius: 1.8, density: 20.0, texture: [0.6, 1.0]}
+       crown_radius: 1.8}
 trajectory:
   closed: true
   positive_offset_side: right

@@ -82,6 +82,7 @@ struct Settings {
   AlignmentType alignment = AlignmentType::kSe3;
   sim::SimulatorOptions sim;
   SlamOptions slam;
+  bool gimbal_motion_prior = false;  // slam.gimbal_motion_prior: the encoder motion prior
   InformationMapOptions map;
   std::string planner;
   PlannerParams planner_params;
@@ -185,15 +186,21 @@ StatusOr<Settings> ReadSettings(const Config& c, std::uint64_t seed) {
   cam.cy = 0.5 * cam.height;
   cam.max_range = r.Real("camera.max_range", 0.5, 100.0);
   s.sim.observer.max_features = r.Int("camera.max_features", 10, 100000);
-  s.sim.observer.pixel_noise_variance = r.Real("camera.pixel_noise_variance", 0.0, 100.0);
-  s.sim.observer.depth_noise_coefficient = r.Real("camera.depth_noise_coefficient", 0.0, 1.0);
-  s.sim.observer.wrong_association_fraction = r.Real("camera.wrong_association_fraction", 0.0, 0.5);
+  s.sim.observer.pixel_noise_persistent = r.Real("camera.pixel_noise_persistent", 0.0, 100.0);
+  s.sim.observer.pixel_noise_frame = r.Real("camera.pixel_noise_frame", 0.0, 100.0);
+  s.sim.observer.disparity_noise_persistent =
+      r.Real("camera.disparity_noise_persistent", 0.0, 10.0);
+  s.sim.observer.disparity_noise_frame = r.Real("camera.disparity_noise_frame", 0.0, 10.0);
+  s.sim.observer.descriptor_flip = r.Real("camera.descriptor_flip", 0.0, 0.5);
+  s.sim.observer.descriptor_flip_blur = r.Real("camera.descriptor_flip_blur", 0.0, 10.0);
   s.sim.observer.exposure_time = r.Real("camera.exposure_time", 0.0, 0.2);
   s.sim.observer.detection_repeatability = r.Real("camera.detection_repeatability", 0.0, 1.0);
   s.sim.gimbal.stabilize_pitch = r.Bool("gimbal.stabilize_pitch");
   s.sim.gimbal.yaw.max_rate = s.sim.gimbal.pitch.max_rate = r.Real("gimbal.max_rate", 0.01, 100.0);
   s.sim.gimbal.yaw.max_accel = s.sim.gimbal.pitch.max_accel = r.Real("gimbal.max_accel", 0.01, 1000.0);
   s.sim.initial_pitch = r.Real("gimbal.initial_pitch_deg", -30.0, 80.0) * kDegToRad;
+  s.sim.encoder_bits = r.Int("gimbal.encoder_bits", 0, 32);
+  s.gimbal_motion_prior = r.Bool("slam.gimbal_motion_prior");
 
   s.slam.min_inliers = r.Int("slam.min_inliers", 3, 10000);
   s.slam.ba_window_size = r.Int("slam.ba_window_size", 2, 100);
@@ -284,7 +291,8 @@ StatusOr<LoopResult> RunLoop(const Settings& s, const ClosedLoopObserver& observ
     return sim::Gimbal::CameraPose(Eigen::Isometry3d::Identity(), mount, yaw, pitch);
   };
   SlamOptions slam_options = s.slam;
-  slam_options.base_from_camera = base_from_camera;
+  // ORB-SLAM2 knows nothing of the gimbal: its encoder prior is opt-in.
+  if (s.gimbal_motion_prior) slam_options.base_from_camera = base_from_camera;
   bool slam_initialised = false;
   std::optional<RgbdSlam> slam;
 

@@ -42,7 +42,7 @@ TEST(SimConfig, MinimalConfigLoadsWithDefaults) {
   EXPECT_EQ(c->world.terrain.kind, TerrainKind::kRough);
   EXPECT_DOUBLE_EQ(c->world.terrain.amplitude, 0.1);
   EXPECT_DOUBLE_EQ(c->world.terrain.wavelength, TerrainOptions{}.wavelength);
-  EXPECT_DOUBLE_EQ(c->world.grass.density, DefaultGrassModel().density);
+  EXPECT_DOUBLE_EQ(c->world.grass.keypoint_density, DefaultGrassModel().keypoint_density);
   EXPECT_DOUBLE_EQ(c->baseline.Length(), 5.0);
 }
 
@@ -66,10 +66,12 @@ TEST(SimConfig, ErrorsNameFileLineAndKey) {
   ExpectError(Edit("[[0, 0], [5, 0]]", "[[0, 9.7], [5, 9.7]]\n  offsets: [0.1, 0.5]"),
               "test.yaml:8: trajectory.offsets[1]: trajectory offset by 0.5 m: waypoint 0");
   ExpectError(std::string(kMinimal) + "extra: 1\n", "test.yaml:8: extra: unknown key");
-  ExpectError(Edit("  terrain:", "  surfaces: {water: {density: 3}}\n  terrain:"),
+  ExpectError(Edit("  terrain:", "  surfaces: {grass: {density: 3}}\n  terrain:"),
+              "test.yaml:3: world.surfaces.grass.density: replaced by keypoint_density");
+  ExpectError(Edit("  terrain:", "  surfaces: {water: {keypoint_density: 3}}\n  terrain:"),
               "test.yaml:3: world.surfaces.water: water has no landmarks");
   ExpectError(
-      Edit("  terrain:", "  surfaces: {grass: {density: 3, texture: [0.9, 0.2]}}\n  terrain:"),
+      Edit("  terrain:", "  surfaces: {grass: {keypoint_density: 3, texture: [0.9, 0.2]}}\n  terrain:"),
       "test.yaml:3: world.surfaces.grass.texture: need min <= max");
   ExpectError(Edit("  terrain:",
                    "  regions:\n    - {surface: water, disc: {center: [0, 0], radius: 0}}\n"

@@ -18,63 +18,82 @@ Eigen::Isometry3d ForwardCamera() {
   return T;
 }
 
-// Detection certain, no noise, no wrong associations.
+// Detection certain, no noise.
 ObserverOptions Ideal() {
   ObserverOptions o;
-  o.distance_half = 1e12;
   o.viewing_angle_exponent = 0.0;
   o.blur_half = 1e12;
-  o.pixel_noise_variance = 0.0;
-  o.depth_noise_coefficient = 0.0;
-  o.wrong_association_fraction = 0.0;
+  o.pixel_noise_persistent = o.pixel_noise_frame = 0.0;
+  o.disparity_noise_persistent = o.disparity_noise_frame = o.disparity_step = 0.0;
+  o.descriptor_flip = 0.0;
   return o;
 }
 
-Landmark FacingCamera(const Eigen::Vector3d& p) {
+// Scale of a patch seen at level `octave` (mid-level) from depth z by the default camera.
+double ScaleAtLevel(int octave, double z) {
+  const ObserverOptions o;
+  return std::pow(1.2, octave + 0.5) * 31.0 * z / std::sqrt(o.intrinsics.fx * o.intrinsics.fy);
+}
+
+Landmark FacingCamera(const Eigen::Vector3d& p, double scale = -1.0) {
   Landmark l;
   l.position = p;
   l.normal = (Eigen::Vector3d(0, 0, 1) - p).normalized();
   l.texture = 1.0;
+  l.scale = scale > 0 ? scale : ScaleAtLevel(1, std::abs(p.x()));
   return l;
 }
 
 WorldOptions Empty() {
   WorldOptions o;
-  o.grass.density = 0.0;
-  o.textureless.density = 0.0;
+  o.grass.keypoint_density = 0.0;
+  o.textureless.keypoint_density = 0.0;
   o.background = SurfaceClass::kWater;
   return o;
 }
 
-TEST(SimObserver, ProjectionAndFrustumAgainstHandComputedCases) {
+std::uint64_t StoredId(std::size_t index) {
+  return kStoredLandmarkBit | index;
+}
+
+TEST(SimObserver, ProjectionFrustumAndLevelAgainstHandComputedCases) {
   WorldOptions wo = Empty();
   wo.fixed_landmarks = {
-      FacingCamera({5, -1, 0.5}),          // id 1: p_c = (1, 0.5, 5) → (413.12, 302.52), depth 5
-      FacingCamera({5, -3.5, 1}),          // id 2: u = 465.6 * 0.7 + 320 = 645.92 > 640: out
-      FacingCamera({5, -3.3, 1}),          // id 3: u = 465.6 * 0.66 + 320 = 627.296: in
-      FacingCamera({-5, 0, 1}),            // id 4: behind
-      FacingCamera({10.5, 0, 1}),          // id 5: beyond 10 m
-      FacingCamera({9.9, 0, 1}),           // id 6: in range, centre pixel
-      FacingCamera({5, 0, 1 + 5 * 0.39}),  // id 7: v = 240 - 625.2 * 0.39 = -3.8: out (top)
-      FacingCamera({0.2, 0, 1}),           // id 8: closer than min_range: kept without depth
+      FacingCamera({5, -1, 0.5}),          // 0: p_c = (1, 0.5, 5) → (413.12, 302.52), depth 5
+      FacingCamera({5, -3.5, 1}),          // 1: u = 465.6 * 0.7 + 320 = 645.92 > 640: out
+      FacingCamera({5, -3.3, 1}),          // 2: u = 465.6 * 0.66 + 320 = 627.296: in
+      FacingCamera({-5, 0, 1}),            // 3: behind
+      FacingCamera({10.5, 0, 1}),          // 4: beyond 10 m
+      FacingCamera({9.9, 0, 1}),           // 5: in range, centre pixel
+      FacingCamera({5, 0, 1 + 5 * 0.39}),  // 6: v = 240 - 625.2 * 0.39 = -3.8: out (top)
+      FacingCamera({0.25, 0, 1}, ScaleAtLevel(2, 0.25)),  // 7: closer than min_range: no depth
+      FacingCamera({4, 0.5, 1}, ScaleAtLevel(6, 4.0)),    // 8: level 6
+      FacingCamera({4, 0.8, 1}, ScaleAtLevel(8, 4.0)),    // 9: too large for 8 levels
+      FacingCamera({4, 1.1, 1}, ScaleAtLevel(-1, 4.0)),   // 10: too small for level 0
   };
   StatusOr<World> w = World::Create(wo);
   ASSERT_TRUE(w.ok());
   Observer cam(Ideal(), 1);
   const Observation obs = cam.Observe(*w, ForwardCamera(), CameraTwist{}, 0, 0.0);
   std::map<std::uint64_t, Feature> by_id;
-  for (const Feature& f : obs.frame.features) by_id[f.match_id] = f;
-  ASSERT_EQ(by_id.size(), 4u);
-  ASSERT_TRUE(by_id.count(1) && by_id.count(3) && by_id.count(6) && by_id.count(8));
-  EXPECT_NEAR(by_id[1].pixel.x(), 465.6 / 5 + 320, 1e-9);
-  EXPECT_NEAR(by_id[1].pixel.y(), 625.2 * 0.5 / 5 + 240, 1e-9);
-  EXPECT_NEAR(by_id[1].depth, 5.0, 1e-12);
-  EXPECT_NEAR(by_id[3].pixel.x(), 465.6 * 3.3 / 5 + 320, 1e-9);
-  EXPECT_NEAR((by_id[6].pixel - Eigen::Vector2d(320, 240)).norm(), 0, 1e-9);
-  EXPECT_EQ(by_id[8].depth, 0.0);
-  EXPECT_EQ(obs.summary.in_frustum, 4);
-  EXPECT_EQ(obs.true_ids.size(), 4u);
+  for (std::size_t i = 0; i < obs.frame.features.size(); ++i)
+    by_id[obs.true_ids[i]] = obs.frame.features[i];
+  ASSERT_EQ(by_id.size(), 5u);
+  for (std::size_t k : {0, 2, 5, 7, 8}) ASSERT_TRUE(by_id.count(StoredId(k))) << k;
+  const Feature& f0 = by_id[StoredId(0)];
+  EXPECT_NEAR(f0.pixel.x(), 465.6 / 5 + 320, 1e-9);
+  EXPECT_NEAR(f0.pixel.y(), 625.2 * 0.5 / 5 + 240, 1e-9);
+  EXPECT_NEAR(f0.depth, 5.0, 1e-12);
+  EXPECT_EQ(f0.octave, 1);
+  EXPECT_EQ(by_id[StoredId(8)].octave, 6);
+  EXPECT_EQ(by_id[StoredId(7)].octave, 2);
+  EXPECT_NEAR(by_id[StoredId(2)].pixel.x(), 465.6 * 3.3 / 5 + 320, 1e-9);
+  EXPECT_NEAR((by_id[StoredId(5)].pixel - Eigen::Vector2d(320, 240)).norm(), 0, 1e-9);
+  EXPECT_EQ(by_id[StoredId(7)].depth, 0.0);
+  EXPECT_EQ(obs.summary.in_frustum, 5);
   EXPECT_EQ(obs.frame.index, 0);
+  // The descriptor is the landmark's base descriptor when no bit is flipped.
+  EXPECT_EQ(f0.descriptor, w->LandmarkDescriptor(w->stored_landmarks()[0]));
 }
 
 TEST(SimObserver, OccludedAndBackFacingLandmarksAreNotSeen) {
@@ -90,7 +109,7 @@ TEST(SimObserver, OccludedAndBackFacingLandmarksAreNotSeen) {
   Observer cam(Ideal(), 1);
   const Observation obs = cam.Observe(*w, ForwardCamera(), CameraTwist{}, 0, 0.0);
   ASSERT_EQ(obs.frame.features.size(), 1u);
-  EXPECT_EQ(obs.frame.features[0].match_id, 2u);
+  EXPECT_EQ(obs.true_ids[0], StoredId(1));
   EXPECT_EQ(obs.summary.in_frustum, 3);
   EXPECT_EQ(obs.summary.back_facing, 1);
   EXPECT_EQ(obs.summary.occluded, 1);
@@ -116,19 +135,35 @@ TEST(SimObserver, BlurMatchesFiniteDifferenceOfTheProjection) {
 
 TEST(SimObserver, DetectionProbabilityFactors) {
   ObserverOptions o;
+  o.viewing_angle_exponent = 0.25;
   Observer cam(o, 1);
-  EXPECT_DOUBLE_EQ(cam.DetectionProbability(1.0, 0.0, 1.0, 0.0), 1.0);
-  EXPECT_DOUBLE_EQ(cam.DetectionProbability(0.4, 0.0, 1.0, 0.0), 0.4);
-  EXPECT_DOUBLE_EQ(cam.DetectionProbability(1.0, o.distance_half, 1.0, 0.0), 0.5);
-  EXPECT_DOUBLE_EQ(cam.DetectionProbability(1.0, 0.0, 1.0, o.blur_half), 0.5);
-  EXPECT_DOUBLE_EQ(cam.DetectionProbability(1.0, 0.0, 0.0625, 0.0), 0.5);  // 0.0625^0.25
-  EXPECT_EQ(cam.DetectionProbability(1.0, 0.0, -0.1, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(cam.DetectionProbability(1.0, 1.0, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(cam.DetectionProbability(0.4, 1.0, 0.0), 0.4);
+  EXPECT_DOUBLE_EQ(cam.DetectionProbability(1.0, 1.0, o.blur_half), 0.5);
+  EXPECT_DOUBLE_EQ(cam.DetectionProbability(1.0, 0.0625, 0.0), 0.5);  // 0.0625^0.25
+  EXPECT_EQ(cam.DetectionProbability(1.0, -0.1, 0.0), 0.0);
   double previous = 2.0;
   for (double blur = 0.0; blur < 40.0; blur += 0.5) {
-    const double p = cam.DetectionProbability(0.8, 3.0, 0.6, blur);
+    const double p = cam.DetectionProbability(0.8, 0.6, blur);
     EXPECT_LT(p, previous);
     previous = p;
   }
+}
+
+TEST(SimObserver, FeaturesPerLevelFollowOrbSlam2) {
+  // ORBextractor: nDesiredFeaturesPerScale = N (1 - 1/s) / (1 - (1/s)^L), times 1/s per level,
+  // rounded; the last level takes the remainder.
+  const ObserverOptions o;
+  const std::vector<int> n = o.FeaturesPerLevel();
+  ASSERT_EQ(n.size(), 8u);
+  double desired = 1000.0 * (1.0 - 1.0 / 1.2) / (1.0 - std::pow(1.0 / 1.2, 8));
+  int sum = 0;
+  for (int level = 0; level < 7; ++level, desired /= 1.2) {
+    EXPECT_EQ(n[level], static_cast<int>(std::lround(desired)));
+    sum += n[level];
+  }
+  EXPECT_EQ(n[0], 217);
+  EXPECT_EQ(sum + n[7], 1000);
 }
 
 // A grass plane seen by a forward camera pitched 0.3 rad down.
@@ -167,76 +202,195 @@ TEST(SimObserver, DetectionsFallMonotonicallyWithAngularRate) {
   }
 }
 
-TEST(SimObserver, BudgetAndBucketingSpreadFeaturesOverTheImage) {
-  StatusOr<World> w = GrassPlane();
-  ASSERT_TRUE(w.ok());
-  ObserverOptions all = ObserverOptions{};
-  all.max_features = 100000;
-  ObserverOptions o;
-  o.max_features = 200;
-  // Same seed and frame: the detection draws happen before the budget, so `everything` holds
-  // exactly the detections the budgeted frame chose from.
-  const Observation everything = Observer(all, 3).Observe(*w, PitchedCamera(), {}, 0, 0.0);
-  const Observation obs = Observer(o, 3).Observe(*w, PitchedCamera(), {}, 0, 0.0);
-  ASSERT_GT(everything.frame.features.size(), 400u);
-  EXPECT_EQ(obs.summary.detected, static_cast<int>(everything.frame.features.size()));
-  EXPECT_EQ(obs.frame.features.size(), 200u);
-  EXPECT_EQ(obs.summary.kept, 200);
-  const double cw = 640.0 / o.bucket_cols, ch = 480.0 / o.bucket_rows;
-  auto cell_counts = [&](const Observation& x) {
-    std::vector<int> count(o.bucket_cols * o.bucket_rows, 0);
-    for (std::uint64_t id : x.true_ids) {
-      const Eigen::Vector2d uv =
-          o.intrinsics.Project(PitchedCamera().inverse() * w->FindLandmark(id)->position);
-      ++count[std::min(int(uv.y() / ch), o.bucket_rows - 1) * o.bucket_cols +
-              std::min(int(uv.x() / cw), o.bucket_cols - 1)];
-    }
-    return count;
-  };
-  const std::vector<int> detected = cell_counts(everything), kept = cell_counts(obs);
-  const int rounds = *std::max_element(kept.begin(), kept.end());
-  int nonempty = 0;
-  for (std::size_t c = 0; c < kept.size(); ++c) {
-    EXPECT_LE(kept[c], detected[c]);
-    // Round-robin: a cell is either exhausted or got at least rounds - 1 features.
-    EXPECT_GE(kept[c], std::min(detected[c], rounds - 1)) << "cell " << c;
-    nonempty += kept[c] > 0;
-  }
-  EXPECT_GT(nonempty, 10);
+// Camera `height` m above flat grass looking straight down (optical axis −z).
+Eigen::Isometry3d DownCamera(double height) {
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translation() = Eigen::Vector3d(0.3, -0.2, height);
+  return Gimbal::CameraPose(base, Eigen::Isometry3d::Identity(), 0.0, M_PI / 2);
 }
 
-TEST(SimObserver, NoiseStatisticsAndWrongAssociationFraction) {
+// Self-similar texture: a fronto-parallel view shows D0 keypoints per px^2 at level 0 and
+// D0 / 1.44^o (per full-resolution px^2) at level o, whatever the distance (world.h).
+TEST(SimObserver, KeypointDensityPerLevelIsIndependentOfDistance) {
+  StatusOr<World> w = GrassPlane();
+  ASSERT_TRUE(w.ok());
+  ObserverOptions o = Ideal();
+  o.max_features = 1'000'000;
+  Observer cam(o, 3);
+  const double d0 = DefaultGrassModel().keypoint_density * 1e-3 * 640 * 480;  // level 0
+  for (double height : {1.2, 3.0, 7.0}) {
+    std::vector<double> per_level(8, 0.0);
+    const int frames = 6;
+    for (int k = 0; k < frames; ++k) {
+      Eigen::Isometry3d T = DownCamera(height);
+      T.translation().x() += 0.37 * k;
+      for (const Feature& f : cam.Observe(*w, T, {}, k, 0.0).frame.features)
+        per_level[f.octave] += 1.0 / frames;
+    }
+    for (int level = 0; level < 8; ++level) {
+      const double expected = d0 / std::pow(1.44, level);
+      // Poisson (and texture-strength) scatter of a few thousand points: 12 %.
+      EXPECT_NEAR(per_level[level], 0.75 * expected, 0.12 * expected + 4.0 * std::sqrt(expected))
+          << "height " << height << " level " << level;
+    }
+  }
+}
+
+TEST(SimObserver, PitchedDownOverGrassKeepsItsFeatures) {
+  StatusOr<World> w = GrassPlane();
+  ASSERT_TRUE(w.ok());
+  Observer cam(ObserverOptions{}, 3);
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translation() = Eigen::Vector3d(0, 0, 0.3);
+  Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
+  mount.translation() = Eigen::Vector3d(0.1, 0, 0.4);
+  for (double pitch : {0.2, 0.785, 1.3}) {
+    const Observation obs =
+        cam.Observe(*w, Gimbal::CameraPose(base, mount, 0.0, pitch), {}, 0, 0.0);
+    EXPECT_GE(obs.frame.features.size(), 300u) << "pitch " << pitch;
+    std::vector<int> levels(8, 0);
+    for (const Feature& f : obs.frame.features) ++levels[f.octave];
+    const std::vector<int> budget = ObserverOptions{}.FeaturesPerLevel();
+    for (int level = 0; level < 8; ++level) EXPECT_LE(levels[level], budget[level]);
+  }
+}
+
+TEST(SimObserver, WaterGivesNoFeatures) {
+  WorldOptions wo;
+  wo.bounds_min = {-15, -15};
+  wo.bounds_max = {15, 15};
+  Region pond;
+  pond.surface = SurfaceClass::kWater;
+  pond.disc = Disc{{0.3, -0.2}, 12.0};
+  wo.regions = {pond};
+  StatusOr<World> w = World::Create(wo);
+  ASSERT_TRUE(w.ok());
+  Observer cam(ObserverOptions{}, 3);
+  EXPECT_EQ(cam.Observe(*w, DownCamera(1.5), {}, 0, 0.0).frame.features.size(), 0u);
+}
+
+TEST(SimObserver, BudgetSpreadsEachLevelOverTheImage) {
   StatusOr<World> w = GrassPlane();
   ASSERT_TRUE(w.ok());
   ObserverOptions o;
-  o.wrong_association_fraction = 0.05;
+  o.max_features = 400;
+  const Observation obs = Observer(o, 3).Observe(*w, PitchedCamera(), {}, 0, 0.0);
+  const std::vector<int> budget = o.FeaturesPerLevel();
+  EXPECT_GT(obs.summary.detected, 2 * o.max_features);
+  std::vector<int> levels(8, 0);
+  for (const Feature& f : obs.frame.features) ++levels[f.octave];
+  // Level 0 has far more candidates than its budget: it is filled, and spread.
+  EXPECT_EQ(levels[0], budget[0]);
+  int left = 0, right = 0, top = 0, bottom = 0;
+  for (const Feature& f : obs.frame.features) {
+    if (f.octave != 0) continue;
+    (f.pixel.x() < 320 ? left : right) += 1;
+    (f.pixel.y() < 300 ? top : bottom) += 1;
+  }
+  EXPECT_NEAR(left, right, 0.25 * budget[0]);
+  EXPECT_GT(std::min(top, bottom), budget[0] / 5);
+  EXPECT_EQ(obs.summary.kept, static_cast<int>(obs.frame.features.size()));
+}
+
+TEST(SimObserver, NoiseStatisticsPerLevelPersistenceAndDepthModel) {
+  StatusOr<World> w = GrassPlane();
+  ASSERT_TRUE(w.ok());
+  ObserverOptions o;
+  o.exposure_time = 0.0;
   Observer cam(o, 3);
   const CameraIntrinsics& K = o.intrinsics;
-  double sum_px2 = 0.0, sum_z2 = 0.0;
-  int n = 0, wrong = 0, wrong_reported = 0;
-  for (int frame = 0; frame < 30; ++frame) {
-    const Observation obs = cam.Observe(*w, PitchedCamera(), CameraTwist{}, frame, 0.0);
-    wrong_reported += obs.summary.wrong_associations;
+  // The ground truth pixel of a feature: its landmark re-generated from the world.
+  std::map<std::uint64_t, Landmark> truth;
+  const Eigen::Isometry3d T = PitchedCamera();
+  double sum_px2 = 0.0, sum_z2 = 0.0, cross = 0.0, sq_a = 0.0;
+  int n = 0, nz = 0, pairs = 0;
+  std::map<std::pair<std::uint64_t, int>, Eigen::Vector2d> first_error;
+  const Observation probe = cam.Observe(*w, T, {}, 0, 0.0);
+  // Ground patches seen from 1.1 m on are >= 6 cm (bin >= 10); the view lies in
+  // x ∈ [0, 11], |y| <= 8 (world bounds start at -15).
+  for (int bin = 10; bin < 32; ++bin) {
+    const double c = World::GroundCellSize(bin);
+    std::vector<Landmark> all;
+    for (int j = static_cast<int>(7.0 / c); j <= static_cast<int>(23.0 / c); ++j)
+      for (int i = static_cast<int>(15.0 / c); i <= static_cast<int>(26.0 / c); ++i)
+        w->GroundLandmarksInCell(bin, i, j, &all);
+    for (const Landmark& l : all) truth[l.id] = l;
+  }
+  for (int frame = 0; frame < 20; ++frame) {
+    const Observation obs = cam.Observe(*w, T, CameraTwist{}, frame, 0.0);
     for (std::size_t i = 0; i < obs.frame.features.size(); ++i) {
       const Feature& f = obs.frame.features[i];
-      wrong += f.match_id != obs.true_ids[i];
-      const Eigen::Vector3d p_c =
-          PitchedCamera().inverse() * w->FindLandmark(obs.true_ids[i])->position;
-      sum_px2 += (f.pixel - K.Project(p_c)).squaredNorm() / 2.0;
+      const auto it = truth.find(obs.true_ids[i]);
+      if (it == truth.end()) continue;
+      const Eigen::Vector3d p_c = T.inverse() * it->second.position;
+      const Eigen::Vector2d e = (f.pixel - K.Project(p_c)) / std::pow(1.2, f.octave);
+      sum_px2 += e.squaredNorm() / 2.0;
+      ++n;
+      const auto key = std::make_pair(obs.true_ids[i], f.octave);
+      const auto fe = first_error.find(key);
+      if (fe == first_error.end()) {
+        first_error[key] = e;
+      } else {
+        cross += fe->second.dot(e);
+        sq_a += fe->second.squaredNorm();
+        ++pairs;
+      }
       if (f.depth > 0.0) {
         const double s = cam.DepthSigma(p_c.z());
         sum_z2 += (f.depth - p_c.z()) * (f.depth - p_c.z()) / (s * s);
+        ++nz;
       }
-      ++n;
     }
   }
-  ASSERT_GT(n, 3000);
-  EXPECT_NEAR(sum_px2 / n, 0.25, 0.02);  // per-axis variance δp^2
-  EXPECT_NEAR(sum_z2 / n, 1.0, 0.08);    // normalised depth error
-  EXPECT_EQ(wrong, wrong_reported);
-  EXPECT_NEAR(static_cast<double>(wrong) / n, 0.05, 4 * std::sqrt(0.05 * 0.95 / n));
-  // The paper's depth model: 1.425e-6 z^2 with z, sigma in mm.
-  EXPECT_NEAR(cam.DepthSigma(5.0) * 1000.0, 1.425e-6 * 5000.0 * 5000.0, 1e-9);
+  ASSERT_GT(n, 5000);
+  ASSERT_GT(pairs, 2000);
+  // Per-axis variance (level-normalised) is the paper's δp² = 0.25 px²; the persistent share
+  // 0.4² / 0.25 = 0.64 is the correlation between two observations at one level.
+  EXPECT_NEAR(sum_px2 / n, 0.25, 0.02);
+  EXPECT_NEAR(cross / sq_a, 0.64, 0.06);
+  EXPECT_NEAR(sum_z2 / nz, 1.0, 0.15);  // normalised depth error (incl. quantisation)
+  // The disparity model's total σ is the paper's δz = 1.425e-6 z² (z, δz in mm) within 1 %.
+  for (double z : {1.0, 3.0, 6.0})
+    EXPECT_NEAR(cam.DepthSigma(z) * 1000.0, 1.425e-6 * z * z * 1e6, 0.01 * 1.425 * z * z);
+  EXPECT_GT(probe.frame.features.size(), 500u);
+}
+
+TEST(SimObserver, DescriptorNoiseGrowsWithBlur) {
+  StatusOr<World> w = GrassPlane();
+  ASSERT_TRUE(w.ok());
+  ObserverOptions o;
+  o.blur_half = 1e9;  // keep the detections; only the descriptor reacts
+  o.descriptor_flip_blur = 0.10 * 1e9 / 3.0;  // 0.10 per 3 px, as the default
+  Observer cam(o, 3);
+  std::map<std::uint64_t, Descriptor> still;
+  const Observation a = cam.Observe(*w, PitchedCamera(), {}, 0, 0.0);
+  for (std::size_t i = 0; i < a.frame.features.size(); ++i)
+    still[a.true_ids[i]] = a.frame.features[i].descriptor;
+  auto mean_distance = [&](const CameraTwist& tw, double* blur) {
+    const Observation b = cam.Observe(*w, PitchedCamera(), tw, 1, 0.0);
+    *blur = b.summary.mean_blur_px;
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < b.frame.features.size(); ++i) {
+      const auto it = still.find(b.true_ids[i]);
+      if (it == still.end()) continue;
+      sum += HammingDistance(it->second, b.frame.features[i].descriptor);
+      ++n;
+    }
+    EXPECT_GT(n, 200);
+    return sum / n;
+  };
+  double blur0 = 0.0, blur1 = 0.0;
+  const double d0 = mean_distance({}, &blur0);
+  CameraTwist pan;
+  pan.angular = Eigen::Vector3d(0, 0.5, 0);  // ≈ 1.2 px of blur at 5 ms
+  const double d1 = mean_distance(pan, &blur1);
+  // Two independent observations with flip probabilities p1, p2 differ in
+  // 256 (p1 (1 - p2) + p2 (1 - p1)) bits on average.
+  EXPECT_NEAR(d0, 256 * 2 * 0.05 * 0.95, 2.0);
+  const double p2 = 0.05 + 0.10 * blur1 / 3.0;
+  EXPECT_GT(d1, d0 + 5.0);
+  EXPECT_NEAR(d1, 256 * (0.05 * (1 - p2) + p2 * 0.95), 6.0);
 }
 
 TEST(SimObserver, FrameDependsOnlyOnSeedAndIndex) {
@@ -249,7 +403,9 @@ TEST(SimObserver, FrameDependsOnlyOnSeedAndIndex) {
   const Observation z = c.Observe(*w, PitchedCamera(), CameraTwist{}, 9, 0.6);
   ASSERT_EQ(x.frame.features.size(), y.frame.features.size());
   for (std::size_t i = 0; i < x.frame.features.size(); ++i) {
-    EXPECT_EQ(x.frame.features[i].match_id, y.frame.features[i].match_id);
+    EXPECT_EQ(x.true_ids[i], y.true_ids[i]);
+    EXPECT_EQ(x.frame.features[i].descriptor, y.frame.features[i].descriptor);
+    EXPECT_EQ(x.frame.features[i].octave, y.frame.features[i].octave);
     EXPECT_EQ(x.frame.features[i].pixel, y.frame.features[i].pixel);
     EXPECT_EQ(x.frame.features[i].depth, y.frame.features[i].depth);
   }
@@ -271,7 +427,6 @@ double ReobservedFraction(double repeatability, double* detection_rate) {
   EXPECT_TRUE(w.ok());
   ObserverOptions o;
   o.max_features = 100000;  // count detections, not the budget
-  o.wrong_association_fraction = 0.0;
   o.detection_repeatability = repeatability;
   Observer cam(o, 5);
   int again = 0, total = 0, in_view = 0;

@@ -47,7 +47,7 @@ TEST(SimSimulator, SameSeedGivesBitIdenticalFramesAndPoses) {
       EXPECT_GT(x.features.size(), 30u);
     }
     for (std::size_t i = 0; i < x.features.size(); ++i) {
-      EXPECT_EQ(x.features[i].match_id, y.features[i].match_id);
+      EXPECT_EQ(x.features[i].descriptor, y.features[i].descriptor);
       EXPECT_EQ(x.features[i].pixel, y.features[i].pixel);
       EXPECT_EQ(x.features[i].depth, y.features[i].depth);
     }
@@ -78,7 +78,11 @@ TEST(SimSimulator, FrameTimesCountAndGimbalFollowsCommands) {
     const Eigen::Isometry3d expected = Gimbal::CameraPose(
         f->T_world_base, sim->gimbal().MountPose(), f->gimbal.yaw, f->gimbal.pitch);
     EXPECT_NEAR((expected.matrix() - f->T_world_camera.matrix()).norm(), 0.0, 1e-12);
-    last_yaw = f->observation.frame.gimbal_yaw;
+    // The encoder reports the joint angle quantised to 2π / 2^14.
+    const double step = 2.0 * M_PI / 16384.0;
+    EXPECT_NEAR(f->observation.frame.gimbal_yaw, f->gimbal.yaw, 0.5 * step + 1e-12);
+    EXPECT_NEAR(std::remainder(f->observation.frame.gimbal_yaw / step, 1.0), 0.0, 1e-9);
+    last_yaw = f->gimbal.yaw;
     ++frames;
   }
   EXPECT_EQ(frames, 91);  // t = 0, 1/15, ..., 6 s
@@ -145,7 +149,9 @@ TEST(SimSimulator, PaperWorldsHaveTheirFeatureAsymmetry) {
   RecordProperty("mapping_features_left", std::to_string(left));
   RecordProperty("mapping_features_right", std::to_string(right));
   EXPECT_GT(left, 5.0 * right) << left << " vs " << right;
-  EXPECT_LT(right, 30.0);  // below a typical tracking threshold
+  // Far below ORB-SLAM2's 500 keypoints for initialisation (the grass ahead at the image's left
+  // edge gives most of these).
+  EXPECT_LT(right, 50.0);
 }
 
 TEST(SimSimulator, RejectsPathsOutsideTheWorld) {

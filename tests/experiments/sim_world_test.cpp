@@ -14,8 +14,9 @@ WorldOptions DensityWorld() {
   o.seed = 42;
   o.bounds_min = {-50, -50};
   o.bounds_max = {50, 50};
-  o.grass = {2.0, 0.5, 1.0};
-  o.textureless = {0.5, 0.05, 0.3};
+  o.grass = DefaultGrassModel();
+  o.textureless = DefaultTexturelessModel();
+  o.textureless.keypoint_density = 0.8;
   Region tl;
   tl.surface = SurfaceClass::kTextureless;
   tl.disc = Disc{{-20, 0}, 20.0};
@@ -26,13 +27,27 @@ WorldOptions DensityWorld() {
   return o;
 }
 
-TEST(SimWorld, PerClassDensityMatchesPoissonExpectation) {
+// Every ground landmark of one scale bin over the whole world.
+std::vector<Landmark> GroundBin(const World& w, int bin) {
+  std::vector<Landmark> all;
+  const Eigen::Vector2i n = w.GroundCellCount(bin);
+  for (int j = 0; j < n.y(); ++j)
+    for (int i = 0; i < n.x(); ++i) w.GroundLandmarksInCell(bin, i, j, &all);
+  return all;
+}
+
+TEST(SimWorld, PerClassDensityMatchesTheSelfSimilarIntensity) {
   StatusOr<World> w = World::Create(DensityWorld());
   ASSERT_TRUE(w.ok()) << w.status().ToString();
   const double a_tl = M_PI * 20.0 * 20.0, a_water = M_PI * 15.0 * 15.0;
   const double a_grass = 100.0 * 100.0 - a_tl - a_water;
-  int grass = 0, textureless = 0, in_water = 0, wrong_class = 0;
-  for (const Landmark& l : w->landmarks()) {
+  const int bin = 25;  // s_k = 0.954 m
+  const double s_k = World::BinScale(bin);
+  EXPECT_NEAR(s_k, 0.01 * std::pow(1.2, 25), 1e-12);
+  int grass = 0, textureless = 0, in_water = 0, wrong_class = 0, out_of_bin = 0;
+  double scale_sum = 0.0;
+  const std::vector<Landmark> all = GroundBin(*w, bin);
+  for (const Landmark& l : all) {
     const Eigen::Vector2d xy = l.position.head<2>();
     if ((xy - Eigen::Vector2d(25, 25)).norm() <= 15.0) ++in_water;
     const bool in_tl = (xy - Eigen::Vector2d(-20, 0)).norm() <= 20.0;
@@ -46,46 +61,106 @@ TEST(SimWorld, PerClassDensityMatchesPoissonExpectation) {
       wrong_class += !in_tl;
       EXPECT_LE(l.texture, 0.3);
     }
+    out_of_bin += !(l.scale >= s_k && l.scale < 1.2 * s_k);
+    scale_sum += l.scale / s_k;
     EXPECT_DOUBLE_EQ(l.position.z(), 0.0);
+    EXPECT_EQ(l.id & kStoredLandmarkBit, 0u);
   }
-  // Poisson counts: 4 standard deviations.
-  const double e_grass = 2.0 * a_grass, e_tl = 0.5 * a_tl;
+  // N_k = D0 P^2 / s_k^2 with D0 in keypoints per px^2 and P = 31 px; 4 standard deviations.
+  const double e_grass = 3.26e-3 * 961.0 / (s_k * s_k) * a_grass;
+  const double e_tl = 0.8e-3 * 961.0 / (s_k * s_k) * a_tl;
+  EXPECT_NEAR(w->GroundIntensity(bin, DefaultGrassModel()), 3.26e-3 * 961.0 / (s_k * s_k), 1e-12);
   EXPECT_NEAR(grass, e_grass, 4.0 * std::sqrt(e_grass));
   EXPECT_NEAR(textureless, e_tl, 4.0 * std::sqrt(e_tl));
   EXPECT_EQ(in_water, 0);
   EXPECT_EQ(wrong_class, 0);
+  EXPECT_EQ(out_of_bin, 0);
+  // Scales follow n(s) ∝ s^-3 within the bin: E[s / s_k] = 2r / (r + 1) for r = 1.2.
+  const double n = grass + textureless;
+  EXPECT_NEAR(scale_sum / n, 2.0 * 1.2 / 2.2, 4.0 * 0.052 / std::sqrt(n));
 }
 
-TEST(SimWorld, SameSeedSameLandmarksOtherSeedDifferent) {
+TEST(SimWorld, GroundCellsAreTheSameInAnyOrderAndDependOnTheSeed) {
   WorldOptions o = DensityWorld();
-  o.bounds_min = {-10, -10};
-  o.bounds_max = {10, 10};
   StatusOr<World> a = World::Create(o), b = World::Create(o);
   o.seed = 43;
   StatusOr<World> c = World::Create(o);
   ASSERT_TRUE(a.ok() && b.ok() && c.ok());
-  ASSERT_EQ(a->landmarks().size(), b->landmarks().size());
-  for (std::size_t i = 0; i < a->landmarks().size(); ++i) {
-    EXPECT_EQ(a->landmarks()[i].position, b->landmarks()[i].position);
-    EXPECT_EQ(a->landmarks()[i].texture, b->landmarks()[i].texture);
-    EXPECT_EQ(a->landmarks()[i].id, i + 1);
+  const int bin = 12;  // s_k = 8.9 cm
+  std::vector<Landmark> first, other, again, reseeded;
+  a->GroundLandmarksInCell(bin, 300, 200, &first);
+  for (int i = 0; i < 5; ++i) b->GroundLandmarksInCell(bin, 10 * i, 7, &other);
+  b->GroundLandmarksInCell(bin, 300, 200, &again);
+  c->GroundLandmarksInCell(bin, 300, 200, &reseeded);
+  ASSERT_GT(first.size(), 3u);
+  ASSERT_EQ(first.size(), again.size());
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    EXPECT_EQ(first[i].id, again[i].id);
+    EXPECT_EQ(first[i].position, again[i].position);
+    EXPECT_EQ(first[i].scale, again[i].scale);
+    EXPECT_EQ(first[i].texture, again[i].texture);
+    EXPECT_EQ(a->LandmarkDescriptor(first[i]), b->LandmarkDescriptor(again[i]));
   }
-  EXPECT_NE(a->landmarks().front().position, c->landmarks().front().position);
+  EXPECT_TRUE(reseeded.empty() || reseeded.front().position != first.front().position);
+  // Cells outside the bounds are empty.
+  std::vector<Landmark> outside;
+  a->GroundLandmarksInCell(bin, -1, 3, &outside);
+  a->GroundLandmarksInCell(bin, 3, a->GroundCellCount(bin).y(), &outside);
+  EXPECT_TRUE(outside.empty());
 }
 
 TEST(SimWorld, AddingAnObjectDoesNotMoveGroundLandmarks) {
   WorldOptions o = DensityWorld();
-  o.bounds_min = {-10, -10};
-  o.bounds_max = {10, 10};
   StatusOr<World> a = World::Create(o);
   ObjectSpec tree;
-  tree.position = {30, 30};  // far outside: only the id tail changes
+  tree.position = {30, 30};
   o.objects.push_back(tree);
   StatusOr<World> b = World::Create(o);
   ASSERT_TRUE(a.ok() && b.ok());
-  ASSERT_GT(b->landmarks().size(), a->landmarks().size());
-  for (std::size_t i = 0; i < a->landmarks().size(); ++i)
-    EXPECT_EQ(a->landmarks()[i].position, b->landmarks()[i].position);
+  EXPECT_TRUE(a->stored_landmarks().empty());
+  EXPECT_GT(b->stored_landmarks().size(), 1000u);
+  std::vector<Landmark> x, y;
+  a->GroundLandmarksInCell(20, 5, 6, &x);
+  b->GroundLandmarksInCell(20, 5, 6, &y);
+  ASSERT_EQ(x.size(), y.size());
+  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_EQ(x[i].position, y[i].position);
+}
+
+// Descriptor distances: repetitive grass patches of one prototype are close (2q(1-q)·256 bits),
+// distinctive object patches are unrelated (128 bits on average).
+TEST(SimWorld, DescriptorSimilarityFollowsTheClassModel) {
+  WorldOptions o = DensityWorld();
+  ObjectSpec tree;
+  tree.position = {-40, 40};
+  o.objects.push_back(tree);
+  StatusOr<World> w = World::Create(o);
+  ASSERT_TRUE(w.ok());
+  std::vector<Landmark> grass;
+  for (int i = 0; i < 40; ++i) w->GroundLandmarksInCell(14, 60 + i, 300, &grass);
+  std::erase_if(grass, [](const Landmark& l) { return l.surface != SurfaceClass::kGrass; });
+  ASSERT_GT(grass.size(), 200u);
+  // Pairs within 100 bits share a prototype (unrelated descriptors: 128 ± 8, 3.5σ away;
+  // same-prototype ones 82 ± 7).
+  double close_sum = 0.0;
+  int close = 0, pairs = 0;
+  for (std::size_t i = 0; i < grass.size(); ++i)
+    for (std::size_t j = i + 1; j < grass.size(); ++j, ++pairs) {
+      const int d = HammingDistance(w->LandmarkDescriptor(grass[i]), w->LandmarkDescriptor(grass[j]));
+      if (d <= 100) {
+        close_sum += d;
+        ++close;
+      }
+    }
+  const double q = DefaultGrassModel().descriptor_spread;
+  EXPECT_NEAR(static_cast<double>(close) / pairs, 1.0 / DefaultGrassModel().descriptor_prototypes,
+              0.01);
+  EXPECT_NEAR(close_sum / close, 2.0 * q * (1.0 - q) * 256.0, 2.0);
+  const auto& tree_points = w->stored_landmarks();
+  double tree_sum = 0.0;
+  for (std::size_t i = 0; i + 1 < 400; i += 2)
+    tree_sum += HammingDistance(w->LandmarkDescriptor(tree_points[i]),
+                                w->LandmarkDescriptor(tree_points[i + 1]));
+  EXPECT_NEAR(tree_sum / 200.0, 128.0, 3.0);
 }
 
 TEST(SimWorld, RegionPriorityDecidesOverlaps) {
@@ -138,8 +213,8 @@ TEST(SimWorld, TerrainGradientMatchesFiniteDifferencesAndRmsMatchesAmplitude) {
 
 TEST(SimWorld, LandmarkBehindAHillIsOccludedBesideItIsNot) {
   WorldOptions o;
-  o.grass.density = 0.0;
-  o.textureless.density = 0.0;
+  o.grass.keypoint_density = 0.0;
+  o.textureless.keypoint_density = 0.0;
   o.terrain.hills = {{{5, 0}, 2.0, 0.7}};
   StatusOr<World> w = World::Create(o);
   ASSERT_TRUE(w.ok());
@@ -154,8 +229,8 @@ TEST(SimWorld, LandmarkBehindAHillIsOccludedBesideItIsNot) {
 // terrain with hills, for random rays from camera heights to ground and elevated points.
 TEST(SimWorld, TerrainMarchAgreesWithADenseReferenceMarch) {
   WorldOptions o;
-  o.grass.density = 0.0;
-  o.textureless.density = 0.0;
+  o.grass.keypoint_density = 0.0;
+  o.textureless.keypoint_density = 0.0;
   o.terrain.kind = TerrainKind::kRough;
   o.terrain.amplitude = 0.15;
   o.terrain.wavelength = 4.0;
@@ -188,8 +263,8 @@ TEST(SimWorld, TerrainMarchAgreesWithADenseReferenceMarch) {
 
 TEST(SimWorld, TreeTrunkAndSteleOccludeAndTheirFrontSurfaceIsVisible) {
   WorldOptions o;
-  o.grass.density = 0.0;
-  o.textureless.density = 0.0;
+  o.grass.keypoint_density = 0.0;
+  o.textureless.keypoint_density = 0.0;
   ObjectSpec tree;
   tree.position = {5, 0};
   tree.trunk_radius = 0.3;
@@ -211,7 +286,7 @@ TEST(SimWorld, TreeTrunkAndSteleOccludeAndTheirFrontSurfaceIsVisible) {
   EXPECT_FALSE(w->RayOccluded(camera, {3, 8, 1}, 0.02, 0.15));    // beside the stele
   // Tree landmarks lie on the trunk or crown surface with outward normals.
   int on_surface = 0, tree_points = 0;
-  for (const Landmark& l : w->landmarks()) {
+  for (const Landmark& l : w->stored_landmarks()) {
     if (l.object_index != 0) continue;
     ++tree_points;
     const double r_trunk = (l.position.head<2>() - Eigen::Vector2d(5, 0)).norm();
@@ -222,19 +297,29 @@ TEST(SimWorld, TreeTrunkAndSteleOccludeAndTheirFrontSurfaceIsVisible) {
   EXPECT_EQ(on_surface, tree_points);
 }
 
-TEST(SimWorld, SpatialQueryFindsExactlyTheLandmarksInTheDisc) {
+TEST(SimWorld, SpatialQueryFindsExactlyTheStoredLandmarksInTheDisc) {
   WorldOptions o = DensityWorld();
-  o.bounds_min = {-20, -20};
-  o.bounds_max = {20, 20};
+  ObjectSpec tree;
+  tree.position = {3, -5};
+  o.objects.push_back(tree);
   StatusOr<World> w = World::Create(o);
   ASSERT_TRUE(w.ok());
   const Eigen::Vector2d c(3.3, -7.1);
-  std::size_t found = 0;
-  w->ForEachLandmarkNear(c, 6.5, [&](const Landmark&) { ++found; });
-  std::size_t brute = 0;
-  for (const Landmark& l : w->landmarks()) brute += (l.position.head<2>() - c).norm() <= 6.5;
-  EXPECT_EQ(found, brute);
-  EXPECT_GT(found, 0u);
+  std::size_t found_total = 0;
+  for (int bin = w->min_stored_bin(); bin <= w->max_stored_bin(); ++bin) {
+    std::size_t found = 0;
+    w->ForEachStoredLandmarkNear(bin, c, 3.5, [&](const Landmark& l) {
+      EXPECT_EQ(World::BinOf(l.scale), bin);
+      ++found;
+    });
+    std::size_t brute = 0;
+    for (const Landmark& l : w->stored_landmarks())
+      brute += World::BinOf(l.scale) == bin && (l.position.head<2>() - c).norm() <= 3.5;
+    EXPECT_EQ(found, brute) << "bin " << bin;
+    found_total += found;
+  }
+  EXPECT_GT(found_total, 0u);
+  EXPECT_EQ(World::BinOf(o.object_min_scale * 1.0001) + 1, w->min_stored_bin());
 }
 
 TEST(SimWorld, InvalidOptionsAreRejected) {
@@ -242,12 +327,17 @@ TEST(SimWorld, InvalidOptionsAreRejected) {
   o.bounds_max = {-20, 5};
   EXPECT_FALSE(World::Create(o).ok());
   o = WorldOptions{};
-  o.grass.density = -1.0;
+  o.grass.keypoint_density = -1.0;
   StatusOr<World> w = World::Create(o);
   ASSERT_FALSE(w.ok());
   EXPECT_NE(w.status().message().find("surfaces.grass"), std::string::npos);
   o = WorldOptions{};
-  o.grass.density = 1e9;
+  o.grass.descriptor_spread = 0.7;
+  EXPECT_FALSE(World::Create(o).ok());
+  o = WorldOptions{};
+  ObjectSpec tree;
+  tree.model.keypoint_density = 1e6;
+  o.objects.push_back(tree);
   EXPECT_FALSE(World::Create(o).ok());  // max_landmarks guard
 }
 

@@ -1,10 +1,10 @@
 #include "vantage/experiments/sim/observer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
-#include <sstream>
 
 #include "random.h"
 
@@ -12,10 +12,13 @@ namespace vantage::sim {
 namespace {
 
 struct Candidate {
-  std::uint64_t id;
+  const Landmark* landmark;  // into `scratch` (ground) or the world (stored)
   Eigen::Vector3d p_c;
   Eigen::Vector2d uv;
+  Eigen::Vector2d image_velocity;
+  double blur;
   double response;
+  int octave;
   int cell;
 };
 
@@ -28,6 +31,57 @@ bool Positive(double x) {
   return std::isfinite(x) && x > 0.0;
 }
 
+bool NonNegative(double x) {
+  return std::isfinite(x) && x >= 0.0;
+}
+
+// A world-frame plane n·x <= d (inside).
+struct Plane {
+  Eigen::Vector3d n;
+  double d;
+};
+
+// The view frustum up to depth max_range as five inward half-spaces, and its xy bounding box.
+struct Frustum {
+  std::array<Plane, 5> planes;
+  Eigen::Vector2d xy_min, xy_max;
+
+  // Conservative: false only if the box lies entirely outside one plane.
+  bool MayIntersect(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
+    for (const Plane& p : planes) {
+      const Eigen::Vector3d v((p.n.x() < 0 ? hi : lo).x(), (p.n.y() < 0 ? hi : lo).y(),
+                              (p.n.z() < 0 ? hi : lo).z());  // corner most inside
+      if (p.n.dot(v) > p.d) return false;
+    }
+    return true;
+  }
+};
+
+Frustum MakeFrustum(const CameraIntrinsics& K, const Eigen::Isometry3d& T_wc) {
+  const Eigen::Vector3d c = T_wc.translation();
+  const Eigen::Matrix3d R = T_wc.linear();
+  const double z = K.max_range;
+  const std::array<Eigen::Vector3d, 4> corners = {
+      R * K.Unproject({0.0, 0.0}, z) + c, R * K.Unproject({double(K.width), 0.0}, z) + c,
+      R * K.Unproject({double(K.width), double(K.height)}, z) + c,
+      R * K.Unproject({0.0, double(K.height)}, z) + c};
+  Frustum f;
+  // Side planes through the camera centre and two consecutive far corners; outward normals.
+  const Eigen::Vector3d axis = R.col(2);
+  for (int i = 0; i < 4; ++i) {
+    Eigen::Vector3d n = (corners[i] - c).cross(corners[(i + 1) % 4] - c).normalized();
+    if (n.dot(axis) > 0.0) n = -n;  // outward
+    f.planes[i] = {n, n.dot(c)};
+  }
+  f.planes[4] = {axis, axis.dot(c) + z};  // far plane
+  f.xy_min = f.xy_max = c.head<2>();
+  for (const auto& p : corners) {
+    f.xy_min = f.xy_min.cwiseMin(p.head<2>());
+    f.xy_max = f.xy_max.cwiseMax(p.head<2>());
+  }
+  return f;
+}
+
 }  // namespace
 
 bool ObserverOptions::IsValid(std::string* error) const {
@@ -37,27 +91,44 @@ bool ObserverOptions::IsValid(std::string* error) const {
     return Fail(error, "intrinsics: fx, fy must be > 0 and cx, cy finite");
   if (!Positive(k.max_range) || !(k.min_range >= 0.0) || !(k.min_range < k.max_range))
     return Fail(error, "intrinsics: need 0 <= min_range < max_range");
-  if (!(exposure_time >= 0.0) || !std::isfinite(exposure_time))
-    return Fail(error, "exposure_time must be >= 0");
-  if (!Positive(distance_half)) return Fail(error, "distance_half must be > 0");
-  if (!(viewing_angle_exponent >= 0.0) || !std::isfinite(viewing_angle_exponent))
+  if (pyramid.levels < 1 || pyramid.levels > 32) return Fail(error, "pyramid.levels must be in [1, 32]");
+  if (!(pyramid.scale_factor > 1.0) || !std::isfinite(pyramid.scale_factor))
+    return Fail(error, "pyramid.scale_factor must be > 1");
+  if (!Positive(pyramid.patch_size)) return Fail(error, "pyramid.patch_size must be > 0");
+  if (!NonNegative(exposure_time)) return Fail(error, "exposure_time must be >= 0");
+  if (!NonNegative(viewing_angle_exponent))
     return Fail(error, "viewing_angle_exponent must be >= 0");
   if (!Positive(blur_half)) return Fail(error, "blur_half must be > 0");
-  if (max_features < 1) return Fail(error, "max_features must be >= 1");
-  if (bucket_cols < 1 || bucket_rows < 1 || bucket_cols > k.width || bucket_rows > k.height)
-    return Fail(error, "bucket_cols/bucket_rows must be in [1, image size]");
-  if (!(pixel_noise_variance >= 0.0) || !std::isfinite(pixel_noise_variance))
-    return Fail(error, "pixel_noise_variance must be >= 0");
-  if (!(depth_noise_coefficient >= 0.0) || !std::isfinite(depth_noise_coefficient))
-    return Fail(error, "depth_noise_coefficient must be >= 0");
-  if (!(wrong_association_fraction >= 0.0 && wrong_association_fraction <= 1.0))
-    return Fail(error, "wrong_association_fraction must be in [0, 1]");
+  if (max_features < pyramid.levels) return Fail(error, "max_features must be >= pyramid.levels");
+  if (!NonNegative(pixel_noise_persistent) || !NonNegative(pixel_noise_frame))
+    return Fail(error, "pixel noise must be >= 0");
+  if (!Positive(depth_focal) || !Positive(depth_baseline))
+    return Fail(error, "depth_focal and depth_baseline must be > 0");
+  if (!NonNegative(disparity_step) || !NonNegative(disparity_noise_persistent) ||
+      !NonNegative(disparity_noise_frame))
+    return Fail(error, "disparity step and noise must be >= 0");
+  if (!(descriptor_flip >= 0.0 && descriptor_flip <= 0.5) || !NonNegative(descriptor_flip_blur))
+    return Fail(error, "descriptor_flip must be in [0, 0.5] and descriptor_flip_blur >= 0");
   if (!(detection_repeatability >= 0.0 && detection_repeatability <= 1.0))
     return Fail(error, "detection_repeatability must be in [0, 1]");
   if (!Positive(occlusion_min_step)) return Fail(error, "occlusion_min_step must be > 0");
-  if (!(occlusion_end_margin >= 0.0) || !std::isfinite(occlusion_end_margin))
-    return Fail(error, "occlusion_end_margin must be >= 0");
+  if (!NonNegative(occlusion_end_margin)) return Fail(error, "occlusion_end_margin must be >= 0");
   return true;
+}
+
+std::vector<int> ObserverOptions::FeaturesPerLevel() const {
+  const int L = pyramid.levels;
+  const double f = 1.0 / pyramid.scale_factor;
+  std::vector<int> n(L);
+  double desired = max_features * (1.0 - f) / (1.0 - std::pow(f, L));
+  int sum = 0;
+  for (int o = 0; o < L - 1; ++o) {
+    n[o] = static_cast<int>(std::lround(desired));
+    sum += n[o];
+    desired *= f;
+  }
+  n[L - 1] = std::max(max_features - sum, 0);
+  return n;
 }
 
 CameraTwist TwistFromPoses(const Eigen::Isometry3d& previous, const Eigen::Isometry3d& current,
@@ -74,36 +145,46 @@ CameraTwist TwistFromPoses(const Eigen::Isometry3d& previous, const Eigen::Isome
 Observer::Observer(const ObserverOptions& options, std::uint64_t seed)
     : options_(options), seed_(internal::MixSeed(seed, internal::kCameraStream)) {}
 
-double Observer::DetectionProbability(double texture, double distance, double cos_view_angle,
+double Observer::DetectionProbability(double texture, double cos_view_angle,
                                       double blur_px) const {
   if (cos_view_angle <= 0.0) return 0.0;
-  const double dr = distance / options_.distance_half;
   const double br = blur_px / options_.blur_half;
-  return std::clamp(texture, 0.0, 1.0) / (1.0 + dr * dr) *
+  return std::clamp(texture, 0.0, 1.0) *
          std::pow(std::min(cos_view_angle, 1.0), options_.viewing_angle_exponent) / (1.0 + br * br);
 }
 
-double Observer::BlurPixels(const Eigen::Vector3d& p_c, const CameraTwist& twist) const {
+Eigen::Vector2d Observer::ImageVelocity(const Eigen::Vector3d& p_c, const CameraTwist& twist) const {
   const Eigen::Vector3d dp = -twist.linear - twist.angular.cross(p_c);
   const double z = p_c.z();
-  const double du = options_.intrinsics.fx * (dp.x() * z - p_c.x() * dp.z()) / (z * z);
-  const double dv = options_.intrinsics.fy * (dp.y() * z - p_c.y() * dp.z()) / (z * z);
-  return options_.exposure_time * std::hypot(du, dv);
+  return {options_.intrinsics.fx * (dp.x() * z - p_c.x() * dp.z()) / (z * z),
+          options_.intrinsics.fy * (dp.y() * z - p_c.y() * dp.z()) / (z * z)};
+}
+
+int Observer::Octave(double scale, double z) const {
+  const CameraIntrinsics& K = options_.intrinsics;
+  const double size = std::sqrt(K.fx * K.fy) * scale / z / options_.pyramid.patch_size;
+  if (!(size >= 1.0)) return -1;
+  return static_cast<int>(std::floor(std::log(size) / std::log(options_.pyramid.scale_factor)));
+}
+
+double Observer::DepthSigma(double z) const {
+  const double fb = options_.depth_focal * options_.depth_baseline;
+  const double step = options_.disparity_step;
+  const double sigma_disparity =
+      std::sqrt(options_.disparity_noise_persistent * options_.disparity_noise_persistent +
+                options_.disparity_noise_frame * options_.disparity_noise_frame +
+                step * step / 12.0);
+  return z * z / fb * sigma_disparity;
 }
 
 double Observer::LandmarkNormal(std::uint64_t landmark_id) const {
-  // Box–Muller from two hashed uniforms in (0, 1): fixed per landmark and seed, no state.
-  constexpr double kTwoPow53 = 9007199254740992.0;
-  const std::uint64_t a = internal::SplitMix64(seed_ ^ (landmark_id * 0x9E3779B97F4A7C15ULL));
-  const std::uint64_t b = internal::SplitMix64(a);
-  const double u1 = (static_cast<double>(a >> 11) + 0.5) / kTwoPow53;
-  const double u2 = (static_cast<double>(b >> 11) + 0.5) / kTwoPow53;
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  return internal::HashNormal(seed_, landmark_id);
 }
 
 Observation Observer::Observe(const World& world, const Eigen::Isometry3d& T_world_camera,
                               const CameraTwist& twist, int frame_index, double time) const {
   const CameraIntrinsics& K = options_.intrinsics;
+  const FeaturePyramid& pyr = options_.pyramid;
   std::mt19937_64 rng(internal::MixSeed(seed_, static_cast<std::uint64_t>(frame_index)));
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -111,96 +192,216 @@ Observation Observer::Observe(const World& world, const Eigen::Isometry3d& T_wor
   const double w_landmark = std::sqrt(rho), w_frame = std::sqrt(1.0 - rho);
   const Eigen::Isometry3d T_cw = T_world_camera.inverse();
   const Eigen::Vector3d c = T_world_camera.translation();
-  const double cell_w = static_cast<double>(K.width) / options_.bucket_cols;
-  const double cell_h = static_cast<double>(K.height) / options_.bucket_rows;
+  const Frustum frustum = MakeFrustum(K, T_world_camera);
+  const double f_mean = std::sqrt(K.fx * K.fy);
+  const double top_scale = pyr.Scale(pyr.levels);  // 1.2^L: the pyramid's scale range
+  const std::vector<int> per_level = options_.FeaturesPerLevel();
+
+  // Level grids: about N_o cells each, aspect as the image.
+  std::vector<int> grid_cols(pyr.levels), grid_rows(pyr.levels), grid_offset(pyr.levels + 1, 0);
+  for (int o = 0; o < pyr.levels; ++o) {
+    const double n = std::max(1, per_level[o]);
+    grid_cols[o] = std::max(1, static_cast<int>(std::lround(std::sqrt(n * K.width / K.height))));
+    grid_rows[o] = std::max(1, static_cast<int>(std::lround(n / grid_cols[o])));
+    grid_offset[o + 1] = grid_offset[o] + grid_cols[o] * grid_rows[o];
+  }
 
   Observation out;
   out.frame.index = frame_index;
   out.frame.time = time;
   ObservationSummary& sum = out.summary;
   std::vector<Candidate> detected;
+  std::vector<Landmark> ground;  // this frame's ground landmarks (candidates point into it)
+  ground.reserve(1 << 15);
   double blur_total = 0.0;
   int facing = 0;
-  // Farthest point of the frustum with z <= max_range: an image corner at full depth.
-  const double tan_x = std::max(K.cx, K.width - K.cx) / K.fx;
-  const double tan_y = std::max(K.cy, K.height - K.cy) / K.fy;
-  const double query_radius = K.max_range * std::sqrt(1.0 + tan_x * tan_x + tan_y * tan_y);
-  world.ForEachLandmarkNear(c.head<2>(), query_radius, [&](const Landmark& l) {
+
+  auto consider = [&](const Landmark& l) {
+    ++sum.generated;
     const Eigen::Vector3d p_c = T_cw * l.position;
     if (!(p_c.z() > 0.0) || p_c.z() > K.max_range) return;
+    const int octave = Octave(l.scale, p_c.z());
+    if (octave < 0 || octave >= pyr.levels) return;
     const Eigen::Vector2d uv = K.Project(p_c);
     if (uv.x() < 0.0 || uv.y() < 0.0 || uv.x() >= K.width || uv.y() >= K.height) return;
     ++sum.in_frustum;
     const Eigen::Vector3d to_camera = c - l.position;
-    const double distance = to_camera.norm();
-    const double cos_view = l.normal.dot(to_camera) / distance;
+    const double cos_view = l.normal.dot(to_camera) / to_camera.norm();
     if (cos_view <= 0.0) {
       ++sum.back_facing;
       return;
     }
     ++facing;
-    const double blur = BlurPixels(p_c, twist);
+    const Eigen::Vector2d velocity = ImageVelocity(p_c, twist);
+    const double blur = options_.exposure_time * velocity.norm();
     blur_total += blur;
-    const double p = DetectionProbability(l.texture, distance, cos_view, blur);
+    const double p = DetectionProbability(l.texture, cos_view, blur);
     const double z = w_landmark * LandmarkNormal(l.id) + w_frame * normal(rng);
     if (0.5 * std::erfc(-z / std::sqrt(2.0)) >= p) return;  // Φ(z) >= P: not detected
-    if (world.RayOccluded(c, l.position, options_.occlusion_min_step,
-                          options_.occlusion_end_margin)) {
-      ++sum.occluded;
-      return;
+    const int col = std::min(static_cast<int>(uv.x() / K.width * grid_cols[octave]),
+                             grid_cols[octave] - 1);
+    const int row = std::min(static_cast<int>(uv.y() / K.height * grid_rows[octave]),
+                             grid_rows[octave] - 1);
+    detected.push_back({&l, p_c, uv, velocity, blur, p * unit(rng), octave,
+                        grid_offset[octave] + row * grid_cols[octave] + col});
+  };
+
+  const double tan_x = std::max(K.cx, K.width - K.cx) / K.fx;
+  const double tan_y = std::max(K.cy, K.height - K.cy) / K.fy;
+  const double corner_stretch = std::sqrt(1.0 + tan_x * tan_x + tan_y * tan_y);
+  // Scale bins that can be seen: depth z in (f s_k / (P 1.2^L), 1.2 f s_k / P] meets
+  // (0, max_range]. Ground cells are culled against the frustum and that depth band.
+  const double z_near = std::max(K.min_range, 1e-3);  // no patch is seen closer than this
+  const int bin_lo = World::BinOf(z_near * pyr.patch_size / (f_mean * World::kScaleStep));
+  const int bin_hi = World::BinOf(K.max_range * pyr.patch_size * top_scale / f_mean) + 1;
+  const HeightField& terrain = world.terrain();
+  // The terrain's height range over the current ground cell: its centre height ± the slope
+  // bound times the half diagonal, within the global range.
+  double h_lo = terrain.MinHeight(), h_hi = terrain.MaxHeight();
+  const Eigen::Vector3d axis = T_world_camera.linear().col(2);
+  const Eigen::Vector2d& bmin = world.options().bounds_min;
+  // A ground landmark's height is unknown before the costly terrain evaluation, but lies in
+  // [h_lo, h_hi]: keep it only if the segment of its possible camera positions can be in the
+  // image at a depth where its scale is a pyramid level (exact test follows in `consider`).
+  const Eigen::Vector3d up_c = T_cw.linear().col(2);
+  const World::GroundFilter may_be_seen = [&](const Eigen::Vector2d& xy, double scale) {
+    const Eigen::Vector3d a = T_cw * Eigen::Vector3d(xy.x(), xy.y(), h_hi);
+    const Eigen::Vector3d b = a - (h_hi - h_lo) * up_c;
+    const double za = a.z(), zb = b.z();
+    const double z_min = std::min(za, zb), z_max = std::max(za, zb);
+    if (z_max <= 0.0 || z_min > K.max_range) return false;
+    const double z_far = f_mean * scale / pyr.patch_size;  // level 0's far edge
+    if (z_min > z_far || z_max <= z_far / top_scale) return false;
+    if (z_min <= 0.0) return true;  // the segment crosses the camera plane: keep
+    const Eigen::Vector2d ua = K.Project(a), ub = K.Project(b);
+    return std::max(ua.x(), ub.x()) >= 0.0 && std::min(ua.x(), ub.x()) < K.width &&
+           std::max(ua.y(), ub.y()) >= 0.0 && std::min(ua.y(), ub.y()) < K.height;
+  };
+  for (int bin = bin_lo; bin <= bin_hi; ++bin) {
+    const double s_k = World::BinScale(bin);
+    const double z_lo = f_mean * s_k / (pyr.patch_size * top_scale);
+    const double z_hi = std::min(K.max_range, World::kScaleStep * f_mean * s_k / pyr.patch_size);
+    if (z_lo > K.max_range || z_hi < z_near) continue;
+    // Ground cells within the frustum's xy box whose depth range along the optical axis meets
+    // the band and which may intersect the frustum.
+    const double cell = World::GroundCellSize(bin);
+    const Eigen::Vector2i count = world.GroundCellCount(bin);
+    // Within the frustum, depth <= z_hi means distance <= z_hi · corner_stretch.
+    const Eigen::Vector2d reach = Eigen::Vector2d::Constant(z_hi * corner_stretch);
+    const Eigen::Vector2d lo = frustum.xy_min.cwiseMax(c.head<2>() - reach) - bmin;
+    const Eigen::Vector2d hi = frustum.xy_max.cwiseMin(c.head<2>() + reach) - bmin;
+    const int i0 = std::max(0, static_cast<int>(std::floor(lo.x() / cell)));
+    const int i1 = std::min(count.x() - 1, static_cast<int>(std::floor(hi.x() / cell)));
+    const int j0 = std::max(0, static_cast<int>(std::floor(lo.y() / cell)));
+    const int j1 = std::min(count.y() - 1, static_cast<int>(std::floor(hi.y() / cell)));
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        {  // First with the terrain's global height range (cheap), then the cell's own.
+          h_lo = terrain.MinHeight();
+          h_hi = terrain.MaxHeight();
+          const Eigen::Vector3d lo_g(bmin.x() + i * cell, bmin.y() + j * cell, h_lo);
+          const Eigen::Vector3d hi_g(lo_g.x() + cell, lo_g.y() + cell, h_hi);
+          if (!frustum.MayIntersect(lo_g, hi_g)) continue;
+        }
+        const Eigen::Vector2d centre = bmin + cell * Eigen::Vector2d(i + 0.5, j + 0.5);
+        const double spread = terrain.MaxSlope() * cell * std::sqrt(0.5);
+        const double h_centre = terrain.Height(centre.x(), centre.y());
+        h_lo = std::max(terrain.MinHeight(), h_centre - spread);
+        h_hi = std::min(terrain.MaxHeight(), h_centre + spread);
+        const Eigen::Vector3d box_lo(bmin.x() + i * cell, bmin.y() + j * cell, h_lo);
+        const Eigen::Vector3d box_hi(box_lo.x() + cell, box_lo.y() + cell, h_hi);
+        double z_min_box = 0.0, z_max_box = 0.0;
+        for (int a = 0; a < 3; ++a) {
+          const double lo_a = (box_lo[a] - c[a]) * axis[a], hi_a = (box_hi[a] - c[a]) * axis[a];
+          z_min_box += std::min(lo_a, hi_a);
+          z_max_box += std::max(lo_a, hi_a);
+        }
+        if (z_min_box > z_hi || z_max_box < z_lo) continue;
+        if (!frustum.MayIntersect(box_lo, box_hi)) continue;
+        world.GroundLandmarksInCell(bin, i, j, &ground, &may_be_seen);
+      }
     }
-    const int cell = std::min(static_cast<int>(uv.y() / cell_h), options_.bucket_rows - 1) *
-                         options_.bucket_cols +
-                     std::min(static_cast<int>(uv.x() / cell_w), options_.bucket_cols - 1);
-    detected.push_back({l.id, p_c, uv, p * unit(rng), cell});
-  });
+  }
+  // Candidates point into `ground`: consider them only once it stops growing.
+  for (const Landmark& l : ground) consider(l);
+  // Stored landmarks within the farthest point of the frustum at the bin's largest depth.
+  for (int bin = std::max(bin_lo, world.min_stored_bin());
+       bin <= std::min(bin_hi, world.max_stored_bin()); ++bin) {
+    const double z_hi =
+        std::min(K.max_range, World::kScaleStep * f_mean * World::BinScale(bin) / pyr.patch_size);
+    world.ForEachStoredLandmarkNear(bin, c.head<2>(), z_hi * corner_stretch, consider);
+  }
   sum.detected = static_cast<int>(detected.size());
   sum.mean_blur_px = facing > 0 ? blur_total / facing : 0.0;
 
-  // Bucketing: each cell's detections by decreasing response, cells visited round-robin.
-  std::vector<std::vector<int>> cells(static_cast<std::size_t>(options_.bucket_cols) *
-                                      options_.bucket_rows);
+  // Budget: per level, cells round-robin by decreasing response; occlusion tested lazily.
+  std::vector<std::vector<int>> cells(grid_offset.back());
   for (int i = 0; i < static_cast<int>(detected.size()); ++i) cells[detected[i].cell].push_back(i);
   for (auto& cell : cells)
     std::sort(cell.begin(), cell.end(), [&](int a, int b) {
       if (detected[a].response != detected[b].response)
         return detected[a].response > detected[b].response;
-      return detected[a].id < detected[b].id;
+      return detected[a].landmark->id < detected[b].landmark->id;
     });
   std::vector<int> kept;
-  const std::size_t budget = std::min<std::size_t>(options_.max_features, detected.size());
-  for (std::size_t round = 0; kept.size() < budget; ++round)
-    for (const auto& cell : cells)
-      if (round < cell.size() && kept.size() < budget) kept.push_back(cell[round]);
+  for (int o = 0; o < pyr.levels; ++o) {
+    std::vector<std::size_t> next(grid_offset[o + 1] - grid_offset[o], 0);
+    int taken = 0;
+    bool any = true;
+    while (taken < per_level[o] && any) {
+      any = false;
+      for (int g = grid_offset[o]; g < grid_offset[o + 1] && taken < per_level[o]; ++g) {
+        std::size_t& k = next[g - grid_offset[o]];
+        const std::vector<int>& cell = cells[g];
+        while (k < cell.size()) {
+          const Candidate& cand = detected[cell[k++]];
+          if (world.RayOccluded(c, cand.landmark->position, options_.occlusion_min_step,
+                                options_.occlusion_end_margin)) {
+            ++sum.occluded;
+            continue;
+          }
+          kept.push_back(cell[k - 1]);
+          ++taken;
+          any = true;
+          break;
+        }
+        any = any || k < cell.size();
+      }
+    }
+  }
 
-  // Noise and wrong associations.
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  const double sigma_px = std::sqrt(options_.pixel_noise_variance);
+  // Keypoint position, depth and descriptor.
+  const double fb = options_.depth_focal * options_.depth_baseline;
   out.frame.features.reserve(kept.size());
   out.true_ids.reserve(kept.size());
   for (int i : kept) {
     const Candidate& cand = detected[i];
+    const Landmark& l = *cand.landmark;
+    const double level_scale = pyr.Scale(cand.octave);
     Feature f;
-    f.match_id = cand.id;
-    f.pixel = cand.uv + sigma_px * Eigen::Vector2d(gauss(rng), gauss(rng));
+    f.octave = cand.octave;
+    const std::uint64_t level_salt = 16 + 2 * static_cast<std::uint64_t>(cand.octave);
+    const Eigen::Vector2d persistent(internal::HashNormal(seed_, l.id, level_salt),
+                                     internal::HashNormal(seed_, l.id, level_salt + 1));
+    const Eigen::Vector2d fresh(normal(rng), normal(rng));
+    f.pixel = cand.uv - 0.5 * options_.exposure_time * cand.image_velocity +
+              level_scale * (options_.pixel_noise_persistent * persistent +
+                             options_.pixel_noise_frame * fresh);
     const double z = cand.p_c.z();
-    const double noisy_depth = z + DepthSigma(z) * gauss(rng);
-    f.depth = (z >= K.min_range && noisy_depth > 0.0) ? noisy_depth : 0.0;
+    double disparity = fb / z + options_.disparity_noise_persistent * internal::HashNormal(seed_, l.id, 8) +
+                       options_.disparity_noise_frame * normal(rng);
+    if (options_.disparity_step > 0.0)
+      disparity = std::round(disparity / options_.disparity_step) * options_.disparity_step;
+    const double depth = disparity > 0.0 ? fb / disparity : 0.0;
+    f.depth = (z >= K.min_range && depth >= K.min_range && depth <= K.max_range) ? depth : 0.0;
+    const double flip = std::min(
+        0.5, options_.descriptor_flip + options_.descriptor_flip_blur * cand.blur / options_.blur_half);
+    internal::SplitMixStream flips{rng()};
+    f.descriptor = internal::Xor(world.LandmarkDescriptor(l), internal::BernoulliMask(flip, flips));
     out.frame.features.push_back(f);
-    out.true_ids.push_back(cand.id);
+    out.true_ids.push_back(l.id);
   }
-  const std::size_t n = out.frame.features.size();
-  if (n >= 2 && options_.wrong_association_fraction > 0.0) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (unit(rng) >= options_.wrong_association_fraction) continue;
-      // Uniform over the other n - 1 features.
-      std::size_t j = std::uniform_int_distribution<std::size_t>(0, n - 2)(rng);
-      if (j >= i) ++j;
-      out.frame.features[i].match_id = out.true_ids[j];
-      ++sum.wrong_associations;
-    }
-  }
-  sum.kept = static_cast<int>(n);
+  sum.kept = static_cast<int>(out.frame.features.size());
   return out;
 }
 

@@ -23,6 +23,10 @@ bool SimulatorOptions::IsValid(std::string* error) const {
     if (error) *error = "initial_yaw/initial_pitch must be finite";
     return false;
   }
+  if (encoder_bits < 0 || encoder_bits > 32) {
+    if (error) *error = "encoder_bits must be in [0, 32]";
+    return false;
+  }
   std::string e;
   if (!robot.IsValid(&e)) {
     if (error) *error = "robot: " + e;
@@ -58,6 +62,12 @@ StatusOr<Simulator> Simulator::Create(const World* world, Polyline path,
   if (!options.IsValid(&error)) return Status::InvalidArgument("simulator: " + error);
   VANTAGE_RETURN_IF_ERROR(CheckPathInBounds(path, world->options(), "simulator path"));
   return Simulator(world, std::move(path), options);
+}
+
+double Simulator::EncoderReading(double angle) const {
+  if (options_.encoder_bits == 0) return angle;
+  const double step = 2.0 * M_PI / std::ldexp(1.0, options_.encoder_bits);
+  return std::round(angle / step) * step;
 }
 
 bool Simulator::Done() const {
@@ -97,8 +107,8 @@ StatusOr<SimulatedFrame> Simulator::NextFrame() {
   if (exposure > 0.0)
     out.twist = TwistFromPoses(CameraPoseAt(t - exposure), out.T_world_camera, exposure);
   out.observation = observer_.Observe(*world_, out.T_world_camera, out.twist, frame_index_, t);
-  out.observation.frame.gimbal_yaw = out.gimbal.yaw;
-  out.observation.frame.gimbal_pitch = out.gimbal.pitch;
+  out.observation.frame.gimbal_yaw = EncoderReading(out.gimbal.yaw);
+  out.observation.frame.gimbal_pitch = EncoderReading(out.gimbal.pitch);
   ++frame_index_;
   return out;
 }

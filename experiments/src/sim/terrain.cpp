@@ -94,6 +94,26 @@ Eigen::Vector2d HeightField::Gradient(double x, double y) const {
   return g;
 }
 
+double HeightField::HeightAndNormal(double x, double y, Eigen::Vector3d* normal) const {
+  // Height and Gradient in one pass: sin and cos of one argument (the compiler fuses them).
+  double z = options_.base_height;
+  Eigen::Vector2d g = Eigen::Vector2d::Zero();
+  for (const Wave& w : waves_) {
+    const double arg = w.k.x() * x + w.k.y() * y + w.phase;
+    z += wave_scale_ * std::sin(arg);
+    g += wave_scale_ * std::cos(arg) * w.k;
+  }
+  for (const Hill& h : options_.hills) {
+    const double dx = x - h.center.x(), dy = y - h.center.y();
+    const double s2 = h.radius * h.radius;
+    const double bump = h.height * std::exp(-(dx * dx + dy * dy) / (2.0 * s2));
+    z += bump;
+    g += bump * Eigen::Vector2d(-dx / s2, -dy / s2);
+  }
+  *normal = Eigen::Vector3d(-g.x(), -g.y(), 1.0).normalized();
+  return z;
+}
+
 Eigen::Vector3d HeightField::Normal(double x, double y) const {
   const Eigen::Vector2d g = Gradient(x, y);
   return Eigen::Vector3d(-g.x(), -g.y(), 1.0).normalized();

@@ -115,6 +115,23 @@ double Uniform(std::mt19937_64& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
 }
 
+// Self-similar texture (header comment): C = D0 P^2 / 0.1528 with D0 in keypoints per px^2
+// (keypoint_density is per 1000 px^2) and P = ORB's 31 px patch; N_k = C (1 - 1/1.2^2) / (2 s_k^2).
+constexpr double kPatchSize = 31.0;  // [px], ORB's PATCH_SIZE (ORB-SLAM2 ORBextractor.cc)
+double BinIntensity(int bin, double keypoint_density) {
+  const double s = World::BinScale(bin);
+  return keypoint_density * 1e-3 * kPatchSize * kPatchSize / (s * s);  // C·0.1528/s_k^2
+}
+
+// A scale in [s_lo, 1.2 s_lo) from the n(s) ∝ s^-3 law: inverse CDF of a truncated Pareto.
+double ScaleInBin(double s_lo, double u) {
+  const double r2 = World::kScaleStep * World::kScaleStep;
+  return s_lo / std::sqrt(1.0 - u * (1.0 - 1.0 / r2));
+}
+
+// Object landmarks are stored up to this bin (s_k ≈ 2.7 m: a patch seen at level 7 from 10 m).
+constexpr int kMaxObjectBin = 30;
+
 }  // namespace
 
 const char* SurfaceClassName(SurfaceClass c) {
@@ -139,9 +156,13 @@ std::optional<SurfaceClass> ParseGroundSurfaceClass(const std::string& name) {
 }
 
 bool SurfaceModel::IsValid(std::string* error) const {
-  if (!std::isfinite(density) || density < 0.0) return Fail(error, "density must be >= 0");
+  if (!std::isfinite(keypoint_density) || keypoint_density < 0.0)
+    return Fail(error, "keypoint_density must be >= 0");
   if (!(texture_min >= 0.0 && texture_min <= texture_max && texture_max <= 1.0))
     return Fail(error, "texture range must satisfy 0 <= min <= max <= 1");
+  if (descriptor_prototypes < 1) return Fail(error, "descriptor prototypes must be >= 1");
+  if (!(descriptor_spread >= 0.0 && descriptor_spread <= 0.5))
+    return Fail(error, "descriptor spread must be in [0, 0.5]");
   return true;
 }
 
@@ -205,13 +226,99 @@ bool WorldOptions::IsValid(std::string* error) const {
   for (std::size_t i = 0; i < fixed_landmarks.size(); ++i) {
     const Landmark& l = fixed_landmarks[i];
     if (!l.position.allFinite() || !l.normal.allFinite() || !(l.normal.norm() > 0.0) ||
-        !(l.texture >= 0.0 && l.texture <= 1.0))
+        !(l.texture >= 0.0 && l.texture <= 1.0) || !(l.scale > 0.0) || !std::isfinite(l.scale))
       return Fail(error, "fixed_landmarks[" + std::to_string(i) +
-                             "]: finite position, non-zero normal, texture in [0, 1] required");
+                             "]: finite position, non-zero normal, texture in [0, 1] and "
+                             "scale > 0 required");
   }
   if (!(index_cell_size > 0.0) || !std::isfinite(index_cell_size))
     return Fail(error, "index_cell_size must be > 0");
+  if (!(object_min_scale > 0.0) || !std::isfinite(object_min_scale))
+    return Fail(error, "object_min_scale must be > 0");
   return true;
+}
+
+double World::BinScale(int bin) {
+  return kScaleBase * std::pow(kScaleStep, bin);
+}
+
+int World::BinOf(double scale) {
+  return static_cast<int>(std::floor(std::log(scale / kScaleBase) / std::log(kScaleStep)));
+}
+
+double World::GroundIntensity(int bin, const SurfaceModel& model) const {
+  return BinIntensity(bin, model.keypoint_density);
+}
+
+Eigen::Vector2i World::GroundCellCount(int bin) const {
+  const Eigen::Vector2d extent = options_.bounds_max - options_.bounds_min;
+  const double c = GroundCellSize(bin);
+  return {static_cast<int>(std::ceil(extent.x() / c)), static_cast<int>(std::ceil(extent.y() / c))};
+}
+
+const SurfaceModel& World::ModelOf(const Landmark& l) const {
+  static const SurfaceModel kObjectDefault = DefaultObjectModel();
+  switch (l.surface) {
+    case SurfaceClass::kGrass:
+      return options_.grass;
+    case SurfaceClass::kTextureless:
+      return options_.textureless;
+    case SurfaceClass::kWater:  // fixed landmarks only: no generated water landmarks exist
+    case SurfaceClass::kObject:
+      break;
+  }
+  if (l.object_index >= 0) return options_.objects[l.object_index].model;
+  return kObjectDefault;
+}
+
+Descriptor World::LandmarkDescriptor(const Landmark& l) const {
+  const SurfaceModel& m = ModelOf(l);
+  const std::uint64_t seed = internal::MixSeed(options_.seed, internal::kDescriptorStream);
+  // The prototype: one of the class's patterns (objects' prototypes are per object).
+  const std::uint64_t class_key =
+      static_cast<std::uint64_t>(l.surface) * 1'000'003ULL + static_cast<std::uint64_t>(l.object_index + 1);
+  const std::uint64_t proto =
+      internal::HashKey(seed, l.id, 1) % static_cast<std::uint64_t>(m.descriptor_prototypes);
+  internal::SplitMixStream proto_rng{internal::HashKey(seed, class_key, 2 + proto)};
+  Descriptor d = internal::BernoulliMask(0.5, proto_rng);
+  internal::SplitMixStream own_rng{internal::HashKey(seed, l.id, 3)};
+  return internal::Xor(d, internal::BernoulliMask(m.descriptor_spread, own_rng));
+}
+
+void World::GroundLandmarksInCell(int bin, int i, int j, std::vector<Landmark>* out,
+                                  const GroundFilter* keep_filter) const {
+  if (max_ground_density_ <= 0.0) return;
+  const Eigen::Vector2i count = GroundCellCount(bin);
+  if (i < 0 || j < 0 || i >= count.x() || j >= count.y()) return;
+  const double c = GroundCellSize(bin);
+  const double s_lo = BinScale(bin);
+  const std::uint64_t cell_key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(bin)) << 48) ^
+                                 (static_cast<std::uint64_t>(i) << 24) ^ static_cast<std::uint64_t>(j);
+  const std::uint64_t seed = internal::MixSeed(options_.seed, internal::kGroundStream);
+  internal::SplitMixStream rng{internal::HashKey(seed, cell_key)};
+  const double lambda = BinIntensity(bin, max_ground_density_) * c * c;
+  const long n = std::poisson_distribution<long>(lambda)(rng);
+  const Eigen::Vector2d origin = options_.bounds_min + c * Eigen::Vector2d(i, j);
+  for (long m = 0; m < n; ++m) {
+    const Eigen::Vector2d xy = origin + c * Eigen::Vector2d(rng.Uniform(), rng.Uniform());
+    const double keep = rng.Uniform();
+    const double scale = ScaleInBin(s_lo, rng.Uniform());
+    const double u_texture = rng.Uniform();
+    if (!InBounds(xy)) continue;
+    if (keep_filter != nullptr && !(*keep_filter)(xy, scale)) continue;
+    const SurfaceClass surface = SurfaceAt(xy);
+    if (surface == SurfaceClass::kWater) continue;
+    const SurfaceModel& model =
+        surface == SurfaceClass::kGrass ? options_.grass : options_.textureless;
+    if (keep * max_ground_density_ >= model.keypoint_density) continue;  // thinning to the class
+    Landmark l;
+    l.id = internal::HashKey(seed, cell_key, static_cast<std::uint64_t>(m)) & ~kStoredLandmarkBit;
+    l.position = Eigen::Vector3d(xy.x(), xy.y(), terrain_.HeightAndNormal(xy.x(), xy.y(), &l.normal));
+    l.scale = scale;
+    l.texture = model.texture_min + u_texture * (model.texture_max - model.texture_min);
+    l.surface = surface;
+    out->push_back(l);
+  }
 }
 
 StatusOr<World> World::Create(const WorldOptions& options) {
@@ -221,60 +328,52 @@ StatusOr<World> World::Create(const WorldOptions& options) {
   StatusOr<HeightField> terrain = HeightField::Create(options.terrain, options.seed);
   if (!terrain.ok()) return terrain.status();
 
-  const Eigen::Vector2d extent = options.bounds_max - options.bounds_min;
-  const double area = extent.x() * extent.y();
-  double expected = (options.grass.density + options.textureless.density) * area;
-  for (const ObjectSpec& o : options.objects) expected += o.model.density * ObjectSurfaceArea(o);
+  double expected = 0.0;
+  const int first_object_bin = BinOf(options.object_min_scale) + 1;
+  for (const ObjectSpec& o : options.objects) {
+    for (int k = first_object_bin; k <= kMaxObjectBin; ++k)
+      expected += BinIntensity(k, o.model.keypoint_density) * ObjectSurfaceArea(o);
+  }
   if (expected > static_cast<double>(options.max_landmarks)) {
     std::ostringstream m;
-    m << "world '" << options.name << "': ~" << expected << " landmarks expected, more than "
-      << "max_landmarks = " << options.max_landmarks;
+    m << "world '" << options.name << "': ~" << expected << " object landmarks expected, more "
+      << "than max_landmarks = " << options.max_landmarks;
     return Status::InvalidArgument(m.str());
   }
 
   World w;
   w.options_ = options;
   w.terrain_ = std::move(*terrain);
-
-  // Ground classes: thinned homogeneous Poisson processes over the bounds.
-  const struct {
-    SurfaceClass surface;
-    const SurfaceModel* model;
-    std::uint64_t stream;
-  } ground[] = {{SurfaceClass::kGrass, &options.grass, internal::kGrassStream},
-                {SurfaceClass::kTextureless, &options.textureless, internal::kTexturelessStream}};
-  for (const auto& g : ground) {
-    if (g.model->density <= 0.0) continue;
-    std::mt19937_64 rng(internal::MixSeed(options.seed, g.stream));
-    const long n = std::poisson_distribution<long>(g.model->density * area)(rng);
-    for (long i = 0; i < n; ++i) {
-      const Eigen::Vector2d xy(Uniform(rng, options.bounds_min.x(), options.bounds_max.x()),
-                               Uniform(rng, options.bounds_min.y(), options.bounds_max.y()));
-      const double texture = Uniform(rng, g.model->texture_min, g.model->texture_max);
-      if (w.SurfaceAt(xy) != g.surface) continue;
-      Landmark l;
-      l.position = Eigen::Vector3d(xy.x(), xy.y(), w.terrain_.Height(xy.x(), xy.y()));
-      l.normal = w.terrain_.Normal(xy.x(), xy.y());
-      l.texture = texture;
-      l.surface = g.surface;
-      w.landmarks_.push_back(l);
-    }
+  w.max_ground_density_ =
+      std::max(options.grass.keypoint_density, options.textureless.keypoint_density);
+  for (std::size_t k = 0; k < options.objects.size(); ++k) w.AddObjectLandmarks(k);
+  for (Landmark l : options.fixed_landmarks) {
+    l.normal.normalize();
+    l.object_index = -1;
+    w.stored_.push_back(l);
   }
+  for (std::size_t i = 0; i < w.stored_.size(); ++i) w.stored_[i].id = kStoredLandmarkBit | i;
+  w.BuildIndex();
+  return w;
+}
 
-  // Objects: uniform points on the shapes' surfaces.
-  for (std::size_t k = 0; k < options.objects.size(); ++k) {
-    const ObjectSpec& o = options.objects[k];
-    const double base_z = w.terrain_.Height(o.position.x(), o.position.y());
-    w.object_base_heights_.push_back(base_z);
-    if (o.model.density <= 0.0) continue;
-    std::mt19937_64 rng(internal::MixSeed(options.seed, internal::kObjectStreamBase + k));
-    const long n = std::poisson_distribution<long>(o.model.density * ObjectSurfaceArea(o))(rng);
-    std::normal_distribution<double> gauss(0.0, 1.0);
-    const double area_total = ObjectSurfaceArea(o);
+// Uniform points on the object's surface, per scale bin, area-weighted, outward normals.
+void World::AddObjectLandmarks(std::size_t k) {
+  const ObjectSpec& o = options_.objects[k];
+  const double base_z = terrain_.Height(o.position.x(), o.position.y());
+  object_base_heights_.push_back(base_z);
+  if (o.model.keypoint_density <= 0.0) return;
+  std::mt19937_64 rng(internal::MixSeed(options_.seed, internal::kObjectStreamBase + k));
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double area_total = ObjectSurfaceArea(o);
+  for (int bin = BinOf(options_.object_min_scale) + 1; bin <= kMaxObjectBin; ++bin) {
+    const long n =
+        std::poisson_distribution<long>(BinIntensity(bin, o.model.keypoint_density) * area_total)(rng);
     for (long i = 0; i < n; ++i) {
       Landmark l;
       l.surface = SurfaceClass::kObject;
       l.object_index = static_cast<int>(k);
+      l.scale = ScaleInBin(BinScale(bin), Uniform(rng, 0.0, 1.0));
       const double pick = Uniform(rng, 0.0, area_total);
       if (o.kind == ObjectKind::kTree) {
         const double trunk_area = 2.0 * M_PI * o.trunk_radius * o.trunk_height;
@@ -313,22 +412,9 @@ StatusOr<World> World::Create(const WorldOptions& options) {
         l.normal = T.linear() * n_local;
       }
       l.texture = Uniform(rng, o.model.texture_min, o.model.texture_max);
-      w.landmarks_.push_back(l);
+      stored_.push_back(l);
     }
   }
-  for (Landmark l : options.fixed_landmarks) {
-    l.normal.normalize();
-    l.object_index = -1;
-    w.landmarks_.push_back(l);
-  }
-  for (std::size_t i = 0; i < w.landmarks_.size(); ++i) w.landmarks_[i].id = i + 1;
-  w.BuildIndex();
-  return w;
-}
-
-const Landmark* World::FindLandmark(std::uint64_t id) const {
-  if (id == 0 || id > landmarks_.size()) return nullptr;
-  return &landmarks_[id - 1];
 }
 
 SurfaceClass World::SurfaceAt(const Eigen::Vector2d& xy) const {
@@ -347,17 +433,32 @@ void World::BuildIndex() {
   const Eigen::Vector2d extent = options_.bounds_max - options_.bounds_min;
   cols_ = std::max(1, static_cast<int>(std::ceil(extent.x() / options_.index_cell_size)));
   rows_ = std::max(1, static_cast<int>(std::ceil(extent.y() / options_.index_cell_size)));
-  cells_.assign(static_cast<std::size_t>(cols_) * rows_, {});
-  for (std::size_t i = 0; i < landmarks_.size(); ++i) {
-    const Eigen::Vector2d rel = landmarks_[i].position.head<2>() - options_.bounds_min;
+  min_stored_bin_ = std::numeric_limits<int>::max();
+  max_stored_bin_ = std::numeric_limits<int>::min();
+  for (const Landmark& l : stored_) {
+    min_stored_bin_ = std::min(min_stored_bin_, BinOf(l.scale));
+    max_stored_bin_ = std::max(max_stored_bin_, BinOf(l.scale));
+  }
+  if (stored_.empty()) {
+    min_stored_bin_ = 0;
+    max_stored_bin_ = -1;
+    return;
+  }
+  cells_.assign(static_cast<std::size_t>(max_stored_bin_ - min_stored_bin_ + 1),
+                std::vector<std::vector<std::uint32_t>>(static_cast<std::size_t>(cols_) * rows_));
+  for (std::size_t i = 0; i < stored_.size(); ++i) {
+    const Eigen::Vector2d rel = stored_[i].position.head<2>() - options_.bounds_min;
     const int cx = std::clamp(static_cast<int>(rel.x() / options_.index_cell_size), 0, cols_ - 1);
     const int cy = std::clamp(static_cast<int>(rel.y() / options_.index_cell_size), 0, rows_ - 1);
-    cells_[static_cast<std::size_t>(cy) * cols_ + cx].push_back(static_cast<std::uint32_t>(i));
+    cells_[BinOf(stored_[i].scale) - min_stored_bin_][static_cast<std::size_t>(cy) * cols_ + cx]
+        .push_back(static_cast<std::uint32_t>(i));
   }
 }
 
-void World::ForEachLandmarkNear(const Eigen::Vector2d& center_xy, double radius,
-                                const std::function<void(const Landmark&)>& f) const {
+void World::ForEachStoredLandmarkNear(int bin, const Eigen::Vector2d& center_xy, double radius,
+                                      const std::function<void(const Landmark&)>& f) const {
+  if (bin < min_stored_bin_ || bin > max_stored_bin_) return;
+  const auto& cells = cells_[bin - min_stored_bin_];
   const double cell = options_.index_cell_size;
   const Eigen::Vector2d lo = center_xy - Eigen::Vector2d::Constant(radius) - options_.bounds_min;
   const Eigen::Vector2d hi = center_xy + Eigen::Vector2d::Constant(radius) - options_.bounds_min;
@@ -368,8 +469,8 @@ void World::ForEachLandmarkNear(const Eigen::Vector2d& center_xy, double radius,
   const double r2 = radius * radius;
   for (int cy = y0; cy <= y1; ++cy) {
     for (int cx = x0; cx <= x1; ++cx) {
-      for (std::uint32_t i : cells_[static_cast<std::size_t>(cy) * cols_ + cx]) {
-        const Landmark& l = landmarks_[i];
+      for (std::uint32_t i : cells[static_cast<std::size_t>(cy) * cols_ + cx]) {
+        const Landmark& l = stored_[i];
         if ((l.position.head<2>() - center_xy).squaredNorm() <= r2) f(l);
       }
     }

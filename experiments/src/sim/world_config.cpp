@@ -173,10 +173,17 @@ class Reader {
     var = *var##_or;                              \
   }
 
-Status ReadSurfaceModel(const Reader& r, const YAML::Node& n, const std::string& path,
-                        SurfaceModel* model) {
-  VANTAGE_RETURN_IF_ERROR(r.CheckKeys(n, path, {"density", "texture"}));
-  VANTAGE_RETURN_IF_ERROR(r.OptDouble(n, path, "density", kNonNegative, &model->density));
+// The model keys shared by surface classes and objects (checked by the caller's CheckKeys).
+Status ReadModelKeys(const Reader& r, const YAML::Node& n, const std::string& path,
+                     SurfaceModel* model) {
+  VANTAGE_ASSIGN_CHILD(old_density, r.Child(n, path, "density", false));
+  if (old_density) {
+    return r.Error(*old_density, Join(path, "density"),
+                   "replaced by keypoint_density [ORB keypoints per 1000 px^2 at pyramid level 0; "
+                   "grass 3.26] (docs/simulation.md)");
+  }
+  VANTAGE_RETURN_IF_ERROR(
+      r.OptDouble(n, path, "keypoint_density", kNonNegative, &model->keypoint_density));
   VANTAGE_ASSIGN_CHILD(texture, r.Child(n, path, "texture", false));
   if (texture) {
     Eigen::VectorXd t;
@@ -185,7 +192,29 @@ Status ReadSurfaceModel(const Reader& r, const YAML::Node& n, const std::string&
     model->texture_min = t[0];
     model->texture_max = t[1];
   }
+  VANTAGE_ASSIGN_CHILD(descriptor, r.Child(n, path, "descriptor", false));
+  if (descriptor) {
+    const std::string dpath = Join(path, "descriptor");
+    VANTAGE_RETURN_IF_ERROR(r.RequireMap(*descriptor, dpath));
+    VANTAGE_RETURN_IF_ERROR(r.CheckKeys(*descriptor, dpath, {"prototypes", "spread"}));
+    VANTAGE_ASSIGN_CHILD(prototypes, r.Child(*descriptor, dpath, "prototypes", false));
+    if (prototypes) {
+      long long v = 0;
+      VANTAGE_RETURN_IF_ERROR(r.Int(*prototypes, Join(dpath, "prototypes"), 1, 1'000'000, &v));
+      model->descriptor_prototypes = static_cast<int>(v);
+    }
+    VANTAGE_RETURN_IF_ERROR(
+        r.OptDouble(*descriptor, dpath, "spread", Range{0.0, 0.5, false, false},
+                    &model->descriptor_spread));
+  }
   return Status::Ok();
+}
+
+Status ReadSurfaceModel(const Reader& r, const YAML::Node& n, const std::string& path,
+                        SurfaceModel* model) {
+  VANTAGE_RETURN_IF_ERROR(
+      r.CheckKeys(n, path, {"keypoint_density", "density", "texture", "descriptor"}));
+  return ReadModelKeys(r, n, path, model);
 }
 
 Status ReadSurfaceClass(const Reader& r, const YAML::Node& n, const std::string& key,
@@ -288,14 +317,16 @@ Status ReadObject(const Reader& r, const YAML::Node& n, const std::string& path,
     o->kind = ObjectKind::kTree;
     VANTAGE_RETURN_IF_ERROR(r.CheckKeys(n, path,
                                         {"name", "type", "position", "trunk_radius", "trunk_height",
-                                         "crown_radius", "density", "texture"}));
+                                         "crown_radius", "keypoint_density", "density",
+                                         "texture", "descriptor"}));
     VANTAGE_RETURN_IF_ERROR(r.OptDouble(n, path, "trunk_radius", kPositive, &o->trunk_radius));
     VANTAGE_RETURN_IF_ERROR(r.OptDouble(n, path, "trunk_height", kPositive, &o->trunk_height));
     VANTAGE_RETURN_IF_ERROR(r.OptDouble(n, path, "crown_radius", kPositive, &o->crown_radius));
   } else if (kind == "stele") {
     o->kind = ObjectKind::kStele;
     VANTAGE_RETURN_IF_ERROR(
-        r.CheckKeys(n, path, {"name", "type", "position", "size", "yaw", "density", "texture"}));
+        r.CheckKeys(n, path, {"name", "type", "position", "size", "yaw", "keypoint_density",
+                              "density", "texture", "descriptor"}));
     VANTAGE_ASSIGN_CHILD(size, r.Child(n, path, "size", false));
     if (size) {
       Eigen::VectorXd s;
@@ -310,16 +341,7 @@ Status ReadObject(const Reader& r, const YAML::Node& n, const std::string& path,
   if (name) VANTAGE_RETURN_IF_ERROR(r.String(*name, Join(path, "name"), &o->name));
   VANTAGE_ASSIGN_CHILD(position, r.Child(n, path, "position", true));
   VANTAGE_RETURN_IF_ERROR(r.Vec2(*position, Join(path, "position"), &o->position));
-  VANTAGE_RETURN_IF_ERROR(r.OptDouble(n, path, "density", kNonNegative, &o->model.density));
-  VANTAGE_ASSIGN_CHILD(texture, r.Child(n, path, "texture", false));
-  if (texture) {
-    Eigen::VectorXd t;
-    VANTAGE_RETURN_IF_ERROR(r.Vector(*texture, Join(path, "texture"), 2, kUnit, &t));
-    if (t[0] > t[1]) return r.Error(*texture, Join(path, "texture"), "need min <= max");
-    o->model.texture_min = t[0];
-    o->model.texture_max = t[1];
-  }
-  return Status::Ok();
+  return ReadModelKeys(r, n, path, &o->model);
 }
 
 Status ReadWorld(const Reader& r, const YAML::Node& n, WorldOptions* w) {

@@ -1,39 +1,44 @@
 #pragma once
-// The simulated RGB-D camera: turns world landmarks into a Frame of noisy features.
+// The simulated RGB-D camera with an ORB front end: turns the world's multi-scale landmarks
+// into a Frame of keypoints (pixel, pyramid level, descriptor, depth), as ORB-SLAM2's
+// ORBextractor plus a registered depth image would.
 //
-// For a camera pose T_wc (optical frame: x right, y down, z forward) and landmark p_w, with
-// p_c = T_wc^-1 p_w, distance d = |p_c|:
-//  1. Frustum and range: 0 < z_c <= max_range and the projection lies inside the image;
-//     features with z_c < min_range are kept without depth (depth = 0, the sensor's blind zone).
-//  2. Visibility: the landmark faces the camera (n . (c - p) > 0) and the segment camera →
-//     landmark is not occluded by the terrain or objects (World::RayOccluded).
-//  3. Detection with probability (drawn independently of visibility, so the costly ray test
-//     runs only for landmarks that pass the draw; the result is the same in distribution)
-//        P = texture * f_dist * f_angle * f_blur,
-//        f_dist  = 1 / (1 + (d / distance_half)^2)              (patch shrinks as 1/d)
-//        f_angle = cos(alpha)^viewing_angle_exponent            (foreshortening; alpha =
-//                  angle between the surface normal and the direction to the camera)
-//        f_blur  = 1 / (1 + (b / blur_half)^2)
-//     where b [px] is the motion blur: the landmark's image velocity times the exposure time,
-//        p_c' = -v_c - w_c x p_c                  (v_c, w_c: camera linear / angular velocity
-//                                                  in the camera frame)
-//        u' = fx (x' z - x z') / z^2,  v' = fy (y' z - y z') / z^2,   b = exposure * |(u', v')|.
-//  4. At most max_features detections are kept with spatial bucketing: the image is split in
-//     bucket_cols x bucket_rows cells, each detection gets a response (P * a uniform draw, the
-//     stand-in for a corner score); cells are visited round-robin taking their best remaining
-//     detection until max_features are taken (ORB-SLAM2's even spread over the image).
-//  5. Noise: pixel += N(0, pixel_noise_variance I2); depth = z_c + N(0, sigma_z^2) with
-//     sigma_z = depth_noise_coefficient * z_c^2 — the paper's δz = 1.425e-6 z^2 with z and δz
-//     in millimetres (Kinect-type disparity noise, Proença & Gao 2018), i.e. 1.425e-3 z^2 in
-//     metres: 3.6 cm at 5 m, 14 cm at 10 m.
-//  6. Wrong associations: each kept feature, with probability wrong_association_fraction,
-//     takes the id of another (uniformly chosen) kept feature's landmark.
-// All randomness of a frame comes from mt19937_64(Mix(seed, frame_index)), so a frame does not
-// depend on which frames were rendered before it.
+// For a camera pose T_wc (optical frame: x right, y down, z forward) and a landmark of scale s
+// at p_w, p_c = T_wc^-1 p_w:
+//  1. Frustum and range: 0 < z_c <= max_range and the projection lies inside the image.
+//  2. Scale: the landmark spans σ = f·s/z_c px (f = sqrt(fx fy)); it is a keypoint of pyramid
+//     level o = floor(log_1.2(σ / P)) (P = 31 px) if 0 <= o < levels, else too small or too
+//     large for the pyramid (world.h explains why this keeps the keypoint density per pixel
+//     independent of distance on self-similar texture).
+//  3. Visibility: the landmark faces the camera (n·(c − p) > 0) and the segment camera →
+//     landmark is not occluded (World::RayOccluded; tested lazily, only for keypoints the
+//     budget would take).
+//  4. Detection with probability P = texture · cos(α)^viewing_angle_exponent · 1/(1 + (b/b½)²),
+//     α the angle between the surface normal and the direction to the camera, b [px] the
+//     motion blur (image velocity × exposure):
+//        p_c' = −v_c − ω_c × p_c,  u' = fx (x'z − xz')/z²,  v' = fy (y'z − yz')/z².
+//     The draw is temporally coherent: detected iff Φ(√ρ z_l + √(1−ρ) z_f) < P, z_l fixed per
+//     landmark, z_f fresh per frame (ρ = detection_repeatability).
+//  5. Budget: ORB-SLAM2's per-level share of max_features (ORBextractor: N_o ∝ 1.2^-o), each
+//     level spread over a grid of about N_o cells visited round-robin by decreasing response
+//     (P × a uniform draw): a stand-in for ORBextractor's quadtree distribution.
+//  6. Keypoint position: the blurred corner is found at its mid-exposure position
+//     (uv − ½·exposure·(u', v')), plus noise 1.2^o·(σ_persistent·n_(landmark, level) +
+//     σ_frame·n_frame): the persistent part stays while the level stays (a corner's detected
+//     position is a property of the patch at that scale), the rest is fresh per frame.
+//  7. Depth: a Kinect-type structured-light sensor (Khoshelham & Elberink 2012; Konolige &
+//     Mihelich, ROS kinect_calibration): disparity δ = f_d b_d / z_c, plus a persistent
+//     per-landmark and a per-frame Gaussian part, quantised to 1/8 px, back to depth. No depth
+//     outside [min_range, max_range].
+//  8. Descriptor: the landmark's base descriptor (World::LandmarkDescriptor) with each bit
+//     flipped with probability p = descriptor_flip + descriptor_flip_blur·(b / b½), ≤ 0.5:
+//     blur makes matches fail, not only detections.
+// All per-frame randomness comes from mt19937_64(Mix(seed, frame_index)) and hashes of
+// (seed, landmark): a frame does not depend on which frames were rendered before it.
 //
 //   Observer cam(ObserverOptions{}, /*seed=*/11);
 //   Observation o = cam.Observe(world, T_wc, CameraTwist{}, /*frame_index=*/0, /*time=*/0.0);
-//   slam.Track(o.frame);   // o.true_ids / o.summary are for evaluation only
+//   slam.ProcessFrame(o.frame);   // o.true_ids / o.summary are for evaluation only
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -48,36 +53,41 @@ namespace vantage::sim {
 
 struct ObserverOptions {
   CameraIntrinsics intrinsics;   // Table I: 640x480, 69°x42°, 10 m
+  FeaturePyramid pyramid;        // ORB-SLAM2: 8 levels, scale 1.2, 31 px patches
   double exposure_time = 0.005;  // [s], a sunlit outdoor exposure (docs/simulation.md)
-  // Detection model (see above). distance_half: probability halves at 10 m (an ORB pyramid of
-  // 8 levels x 1.2 covers a ~4x scale range). exponent 0.25: mild, grass and bark are 3-D
-  // textures that stay detectable at grazing angles, though ORB is not affine-invariant.
-  // blur_half: 3 px of smear halves the detection rate (FAST/ORB on 640x480).
-  double distance_half = 10.0;  // [m]
-  double viewing_angle_exponent = 0.25;
-  double blur_half = 3.0;   // [px]
-  int max_features = 1000;  // ORB-SLAM2's default nFeatures
-  int bucket_cols = 8;      // 80 px cells
-  int bucket_rows = 6;
-  double pixel_noise_variance = 0.25;         // [px^2], the paper's δp^2
-  double depth_noise_coefficient = 1.425e-3;  // [1/m], sigma_z = c z^2
-  double wrong_association_fraction = 0.01;
-  // Temporal coherence of detection. A detector fires on the same strong corners frame after
-  // frame; independent draws per frame would make a landmark seen now reappear only with
-  // probability P next frame (about 1 in 4 on grass), which no real front end shows. The
-  // detection draw is U = Φ(√ρ·z_landmark + √(1−ρ)·z_frame) with z_landmark fixed per
-  // landmark (from the seed) and z_frame fresh per frame: U stays uniform, so P is unchanged,
-  // while draws of one landmark correlate with ρ across frames. ρ = 0: independent frames;
-  // ρ = 1: a landmark's fate depends only on P (how conditions change). 0.8: an assumption,
-  // not measured; docs/simulation.md.
-  double detection_repeatability = 0.8;
+  int max_features = 1000;       // ORB-SLAM2's nFeatures
+  // Detection (step 4). Exponent 1: a foreshortened patch covers 1/cos α more surface per
+  // pixel, and its texture is compressed by cos α; the two cancel, so the keypoint density per
+  // pixel does not grow towards grazing views. blur_half: 3 px of smear halves the detections.
+  double viewing_angle_exponent = 1.0;
+  double blur_half = 3.0;                // [px]
+  double detection_repeatability = 0.8;  // ρ (an assumption, docs/simulation.md)
+  // Keypoint position noise at level 0 (× 1.2^o at level o), step 6. Together the paper's
+  // δp² = 0.25 px² (0.4² + 0.3²); the split is an assumption.
+  double pixel_noise_persistent = 0.4;  // [px]
+  double pixel_noise_frame = 0.3;       // [px]
+  // Depth sensor (step 7): Kinect v1, f_d = 580 px, b_d = 7.5 cm, disparity in 1/8 px
+  // (Konolige & Mihelich). The Gaussian parts make the total σ_z = z²/(f_d b_d)·σ_δ equal to
+  // the paper's δz = 1.425e-3 z² [m] (Khoshelham & Elberink): σ_δ = 0.0618 px with the
+  // quantisation's 0.125/√12, split evenly between persistent and per-frame (an assumption).
+  double depth_focal = 580.0;                  // f_d [px]
+  double depth_baseline = 0.075;               // b_d [m]
+  double disparity_step = 0.125;               // [px]
+  double disparity_noise_persistent = 0.0355;  // [px]
+  double disparity_noise_frame = 0.0355;       // [px]
+  // Descriptor noise (step 8): 5 % of bits per observation (two views of one patch differ in
+  // ~24 of 256 bits, well inside ORB-SLAM2's TH_LOW = 50); + 10 % per b½ of blur.
+  double descriptor_flip = 0.05;
+  double descriptor_flip_blur = 0.10;
   // Occlusion ray test (World::RayOccluded): minimum march step 2 cm; the last 0.15 m before
-  // the landmark are skipped (a landmark on a surface does not occlude itself; grazing rays
-  // over rough ground would otherwise hide their own endpoint).
+  // the landmark are skipped (a landmark on a surface does not occlude itself).
   double occlusion_min_step = 0.02;    // [m]
   double occlusion_end_margin = 0.15;  // [m]
 
   bool IsValid(std::string* error) const;
+  // ORB-SLAM2's keypoints per level (ORBextractor::ORBextractor): N_0 = N(1 − 1/r)/(1 − r^-L),
+  // N_o = round(N_0 r^-o), the last level taking the remainder.
+  std::vector<int> FeaturesPerLevel() const;
 };
 
 // Camera velocity in the camera (optical) frame.
@@ -91,12 +101,12 @@ CameraTwist TwistFromPoses(const Eigen::Isometry3d& previous, const Eigen::Isome
                            double dt);
 
 struct ObservationSummary {
-  int in_frustum = 0;   // in frustum and range
+  int generated = 0;    // landmarks enumerated near the frustum
+  int in_frustum = 0;   // in frustum, range and the pyramid's scale range
   int back_facing = 0;  // of those, facing away from the camera
-  int occluded = 0;     // of those passing the detection draw, occluded (ray test)
-  int detected = 0;     // facing, passed the detection draw and not occluded
-  int kept = 0;         // after the max_features budget (== frame.features.size())
-  int wrong_associations = 0;
+  int detected = 0;     // facing and passed the detection draw
+  int occluded = 0;     // of those the budget tried, occluded (ray test)
+  int kept = 0;         // after the budget (== frame.features.size())
   double mean_blur_px = 0.0;  // over the in-frustum, facing landmarks
 };
 
@@ -114,10 +124,16 @@ class Observer {
                       const CameraTwist& twist, int frame_index, double time) const;
 
   // Pieces of the model, exposed for tests and tools.
-  double DetectionProbability(double texture, double distance, double cos_view_angle,
-                              double blur_px) const;
-  double BlurPixels(const Eigen::Vector3d& p_c, const CameraTwist& twist) const;
-  double DepthSigma(double z) const { return options_.depth_noise_coefficient * z * z; }
+  double DetectionProbability(double texture, double cos_view_angle, double blur_px) const;
+  // Image velocity (u', v') [px/s] of a point p_c under the twist.
+  Eigen::Vector2d ImageVelocity(const Eigen::Vector3d& p_c, const CameraTwist& twist) const;
+  double BlurPixels(const Eigen::Vector3d& p_c, const CameraTwist& twist) const {
+    return options_.exposure_time * ImageVelocity(p_c, twist).norm();
+  }
+  // Pyramid level of a patch of scale s at depth z; outside [0, levels) when undetectable.
+  int Octave(double scale, double z) const;
+  // Total depth σ [m] at depth z of the disparity model (Gaussian parts and quantisation).
+  double DepthSigma(double z) const;
   // The landmark's fixed standard-normal detection variate z_landmark (detection_repeatability).
   double LandmarkNormal(std::uint64_t landmark_id) const;
   const ObserverOptions& options() const { return options_; }

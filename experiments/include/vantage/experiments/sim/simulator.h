@@ -40,6 +40,10 @@ struct SimulatorOptions {
   ObserverOptions observer;
   double initial_yaw = 0.0;    // initial gimbal command and state [rad]
   double initial_pitch = 0.2;  // ~11° down: ground from ~1.1 m to the horizon in view
+  // Gimbal encoder resolution: the Frame's joint angles are quantised to 2π / 2^bits. 14 bits:
+  // a magnetic absolute encoder of the kind 2-axis gimbals use (ams AS5048A datasheet: 14-bit,
+  // 0.022°). 0: exact angles.
+  int encoder_bits = 14;
   bool IsValid(std::string* error) const;
 };
 
@@ -64,6 +68,8 @@ class Simulator {
   // Advances the control loop to the next camera frame and renders it.
   StatusOr<SimulatedFrame> NextFrame();
   void CommandGimbal(double yaw, double pitch) { gimbal_.Command(yaw, pitch); }
+  // A joint angle as the encoder reports it (options().encoder_bits).
+  double EncoderReading(double angle) const;
 
   double time() const { return tick_ * dt_; }
   int next_frame_index() const { return frame_index_; }

@@ -57,6 +57,8 @@ class HeightField {
   Eigen::Vector2d Gradient(double x, double y) const;
   // Upward unit normal (-h_x, -h_y, 1) / norm.
   Eigen::Vector3d Normal(double x, double y) const;
+  // Height(x, y), with Normal(x, y) in *normal, at the cost of about one of them.
+  double HeightAndNormal(double x, double y, Eigen::Vector3d* normal) const;
   const TerrainOptions& options() const { return options_; }
   // Global bounds used by the occlusion march: h in [MinHeight, MaxHeight] everywhere and
   // |grad h| <= MaxSlope (sum of the components' bounds: A_k |k| per sinusoid,
