@@ -432,6 +432,12 @@ double Mean(const std::vector<double>& v) {
 
 }  // namespace
 
+StatusOr<SensingSettings> ReadSensingSettings(const Config& config, std::uint64_t seed) {
+  StatusOr<Settings> s = ReadSettings(config, seed);
+  if (!s.ok()) return s.status();
+  return SensingSettings{s->sim, s->slam, s->gimbal_motion_prior};
+}
+
 Status ValidateExperimentConfig(const Config& config) {
   StatusOr<Settings> s = ReadSettings(config, 0);
   if (!s.ok()) return s.status();

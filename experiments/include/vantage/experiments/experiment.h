@@ -15,6 +15,8 @@
 #include "vantage/common/status.h"
 #include "vantage/experiments/config.h"
 #include "vantage/experiments/results.h"
+#include "vantage/experiments/sim/simulator.h"
+#include "vantage/experiments/slam/rgbd_slam.h"
 #include "vantage/experiments/sweep.h"
 
 namespace vantage {
@@ -31,6 +33,16 @@ StatusOr<std::pair<std::string, std::string>> ResolveConfigText(const std::strin
 // Checks a resolved config the way a run would read it (types, ranges, planner and solver
 // names and options, the world file) without running anything.
 Status ValidateExperimentConfig(const Config& config);
+
+// The sensing half of a config, as a run reads it: simulator (robot, gimbal, camera) and SLAM
+// options with `seed`, for tools that drive the camera and the estimator without a planner
+// (`vantage slam-check`).
+struct SensingSettings {
+  sim::SimulatorOptions simulator;
+  SlamOptions slam;
+  bool gimbal_motion_prior = false;  // slam.gimbal_motion_prior
+};
+StatusOr<SensingSettings> ReadSensingSettings(const Config& config, std::uint64_t seed);
 
 // The RunSpec parameter `vantage run`/`sweep` add to every run: the hash of the base config,
 // so that records of different configurations never share an id. Not a config key.

@@ -1,0 +1,58 @@
+// vantage slam-check — drift of the camera model + SLAM estimator per camera behaviour
+// (docs/slam.md, "Drift check").
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "vantage/experiments/experiment.h"
+#include "vantage/experiments/slam_check.h"
+
+namespace vantage::cli {
+
+void RegisterSlamCheckCommand(CLI::App& app, ExitCode& exit_code) {
+  struct Args {
+    std::string config;
+    SlamCheckOptions options;
+    std::string cases;
+    std::vector<std::string> overrides;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "slam-check",
+      "Drift (RPE over path segments, % of distance) of the camera model + SLAM on a straight "
+      "path over rough grass, for fixed camera behaviours");
+  cmd->add_option("config", args->config,
+                  "config whose camera.*, gimbal.*, robot.*, slam.* keys apply (default: "
+                  "the embedded defaults)");
+  cmd->add_option("--length", args->options.length, "path length [m] (default 100)");
+  cmd->add_option("--segment", args->options.segment, "RPE segment length [m] (default 10)");
+  cmd->add_option("--seed", args->options.seed, "sensor-noise seed (default 1)");
+  cmd->add_option("--cases", args->cases,
+                  "comma-separated subset of forward,pitched_down,backward,yaw_sine,half_water "
+                  "(default: all)");
+  cmd->add_option("--set", args->overrides, "override a config key: key.path=value (repeatable)");
+  cmd->callback([args, &exit_code] {
+    if (!args->cases.empty()) {
+      args->options.cases.clear();
+      std::stringstream ss(args->cases);
+      for (std::string c; std::getline(ss, c, ',');) args->options.cases.push_back(c);
+    }
+    StatusOr<Config> config = LoadExperimentConfig(args->config, args->overrides);
+    if (!config.ok()) {
+      std::cerr << "vantage slam-check: " << config.status().message() << "\n";
+      exit_code.value = 2;
+      return;
+    }
+    StatusOr<std::vector<SlamCheckResult>> r = RunSlamCheck(*config, args->options);
+    if (!r.ok()) {
+      std::cerr << "vantage slam-check: " << r.status().message() << "\n";
+      exit_code.value = r.status().code() == StatusCode::kInvalidArgument ? 2 : 1;
+      return;
+    }
+    std::cout << FormatSlamCheck(*r);
+    exit_code.value = 0;
+  });
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,197 @@
+#include "vantage/experiments/slam_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+
+#include "vantage/experiments/experiment.h"
+#include "vantage/experiments/sim/simulator.h"
+#include "vantage/experiments/slam/rgbd_slam.h"
+#include "vantage/metrics/evaluation.h"
+
+namespace vantage {
+namespace {
+
+// The check world: rough grass (Sim2's terrain) around a straight path along +x, with the
+// sensor's 10 m range plus margin on every side. half_water adds water over y < 0.
+constexpr double kSideMargin = 15.0;  // [m]
+constexpr double kEndMargin = 12.0;   // [m]
+// yaw_sine: A sin(ω t) with A ω = 1 rad/s.
+constexpr double kSineAmplitude = 0.5;  // [rad]
+constexpr double kSineRate = 2.0;       // [rad/s]
+constexpr double kPitchedDown = std::numbers::pi / 4.0;
+
+sim::WorldOptions CheckWorld(double length, bool half_water) {
+  sim::WorldOptions w;
+  w.name = half_water ? "slam_check_half_water" : "slam_check_grass";
+  w.seed = 7;
+  w.bounds_min = {-kEndMargin, -kSideMargin};
+  w.bounds_max = {length + kEndMargin, kSideMargin};
+  w.terrain.kind = sim::TerrainKind::kRough;
+  w.terrain.amplitude = 0.1;
+  w.terrain.wavelength = 8.0;
+  if (half_water) {
+    sim::Region water;
+    water.name = "water";
+    water.surface = sim::SurfaceClass::kWater;
+    water.priority = 1;
+    water.polygon = {{-kEndMargin, -kSideMargin}, {length + kEndMargin, -kSideMargin},
+                     {length + kEndMargin, 0.0}, {-kEndMargin, 0.0}};
+    w.regions = {water};
+  }
+  return w;
+}
+
+struct CaseSpec {
+  double yaw = 0.0;
+  double pitch = -1.0;  // < 0: the config's initial pitch
+  bool sine = false;
+  bool half_water = false;
+};
+
+StatusOr<CaseSpec> Spec(const std::string& name) {
+  if (name == "forward") return CaseSpec{};
+  if (name == "pitched_down") return CaseSpec{0.0, kPitchedDown, false, false};
+  if (name == "backward") return CaseSpec{std::numbers::pi, -1.0, false, false};
+  if (name == "yaw_sine") return CaseSpec{0.0, -1.0, true, false};
+  if (name == "half_water") return CaseSpec{0.0, -1.0, false, true};
+  return Status::InvalidArgument("slam-check: unknown case '" + name +
+                                 "' (forward, pitched_down, backward, yaw_sine, half_water)");
+}
+
+StatusOr<SlamCheckResult> RunCase(const std::string& name, const CaseSpec& spec,
+                                  const SensingSettings& settings, const SlamCheckOptions& o) {
+  StatusOr<sim::World> world = sim::World::Create(CheckWorld(o.length, spec.half_water));
+  if (!world.ok()) return world.status();
+  StatusOr<sim::Polyline> path = sim::Polyline::Create({{0.0, 0.0}, {o.length, 0.0}}, false);
+  if (!path.ok()) return path.status();
+  sim::SimulatorOptions so = settings.simulator;
+  const double pitch = spec.pitch >= 0.0 ? spec.pitch : so.initial_pitch;
+  so.initial_yaw = spec.yaw;
+  so.initial_pitch = pitch;
+  StatusOr<sim::Simulator> simulator = sim::Simulator::Create(&*world, *path, so);
+  if (!simulator.ok()) return simulator.status();
+  SlamOptions slam_options = settings.slam;
+  if (settings.gimbal_motion_prior) {
+    const Eigen::Isometry3d mount = simulator->gimbal().MountPose();
+    slam_options.base_from_camera = [mount](double yaw, double p) {
+      return sim::Gimbal::CameraPose(Eigen::Isometry3d::Identity(), mount, yaw, p);
+    };
+  }
+
+  SlamCheckResult r;
+  r.name = name;
+  std::optional<RgbdSlam> slam;
+  std::vector<Eigen::Isometry3d> truth;
+  std::vector<double> distance;
+  double features = 0.0, inliers = 0.0;
+  while (!simulator->Done()) {
+    if (spec.sine) {
+      const double t = simulator->time();
+      simulator->CommandGimbal(kSineAmplitude * std::sin(kSineRate * t), pitch);
+    }
+    StatusOr<sim::SimulatedFrame> f = simulator->NextFrame();
+    if (!f.ok()) return f.status();
+    ++r.frames;
+    truth.push_back(f->T_world_camera);
+    distance.push_back(f->base.arc_length);
+    if (!slam) {
+      slam_options.initial_pose = f->T_world_camera;  // the robot knows where it starts
+      slam.emplace(slam_options, so.observer.intrinsics);
+    }
+    StatusOr<TrackResult> track = slam->ProcessFrame(f->observation.frame);
+    if (!track.ok()) return track.status();
+    if (track->status == TrackStatus::kLost) {
+      r.lost = true;
+      r.lost_at = distance.back();
+      break;
+    }
+    if (track->status == TrackStatus::kOk) {
+      ++r.tracked_frames;
+      features += track->num_features;
+      inliers += track->num_inliers;
+    }
+  }
+  if (r.tracked_frames > 0) {
+    r.mean_features = features / r.tracked_frames;
+    r.mean_inliers = inliers / r.tracked_frames;
+  }
+  StampedTrajectory est, ref;
+  for (const StampedPose& p : slam ? slam->Trajectory() : std::vector<StampedPose>{}) {
+    est.timestamps.push_back(p.time);
+    est.poses.push_back(p.pose);
+    ref.timestamps.push_back(p.time);
+    ref.poses.push_back(truth[static_cast<std::size_t>(p.frame_index)]);
+  }
+  if (est.size() < 3) return r;
+  EvaluationOptions ev;
+  RpeOptions rpe;
+  rpe.delta = o.segment;
+  rpe.delta_unit = DeltaUnit::kMeters;
+  StatusOr<Evaluation> drift = EvaluateRpe(ref, est, ev, rpe);
+  if (drift.ok() && !drift->result.errors.empty()) {
+    r.segments = static_cast<int>(drift->result.errors.size());
+    r.drift_mean = 100.0 * drift->result.stats.mean / o.segment;
+    r.drift_rmse = 100.0 * drift->result.stats.rmse / o.segment;
+  }
+  ev.alignment.type = AlignmentType::kSe3;
+  StatusOr<Evaluation> ape = EvaluateApe(ref, est, ev, PoseRelation::kTranslationPart);
+  if (ape.ok()) r.ape_rmse = ape->result.stats.rmse;
+  return r;
+}
+
+}  // namespace
+
+bool SlamCheckOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!(length >= 1.0 && length <= 10'000.0)) return fail("length must be in [1, 10000] m");
+  if (!(segment > 0.0 && segment <= length)) return fail("segment must be in (0, length] m");
+  if (cases.empty()) return fail("no case given");
+  return true;
+}
+
+StatusOr<std::vector<SlamCheckResult>> RunSlamCheck(const Config& config,
+                                                    const SlamCheckOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) return Status::InvalidArgument("slam-check: " + error);
+  StatusOr<SensingSettings> settings = ReadSensingSettings(config, options.seed);
+  if (!settings.ok()) return settings.status();
+  std::vector<CaseSpec> specs;
+  for (const std::string& name : options.cases) {
+    StatusOr<CaseSpec> spec = Spec(name);
+    if (!spec.ok()) return spec.status();
+    specs.push_back(*spec);
+  }
+  std::vector<SlamCheckResult> out;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    StatusOr<SlamCheckResult> r = RunCase(options.cases[i], specs[i], *settings, options);
+    if (!r.ok()) return r.status();
+    out.push_back(*r);
+  }
+  return out;
+}
+
+std::string FormatSlamCheck(const std::vector<SlamCheckResult>& results) {
+  std::ostringstream os;
+  os << "case\tframes\ttracked\tlost_at_m\tfeatures\tinliers\tsegments\tdrift_mean_%\tdrift_rmse_%"
+        "\tape_rmse_m\n";
+  os << std::fixed;
+  for (const SlamCheckResult& r : results) {
+    os << r.name << '\t' << r.frames << '\t' << r.tracked_frames << '\t';
+    if (r.lost)
+      os << std::setprecision(1) << r.lost_at;
+    else
+      os << "-";
+    os << '\t' << std::setprecision(0) << r.mean_features << '\t' << r.mean_inliers << '\t'
+       << r.segments << '\t' << std::setprecision(2) << r.drift_mean << '\t' << r.drift_rmse
+       << '\t' << std::setprecision(3) << r.ape_rmse << '\n';
+  }
+  return os.str();
+}
+
+}  // namespace vantage
