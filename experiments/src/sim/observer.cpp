@@ -10,6 +10,22 @@
 
 namespace vantage::sim {
 namespace {
+// TEMP compile shim (discarded at merge): a descriptor hashed from the landmark id.
+Descriptor ShimDescriptor(std::uint64_t id) {
+  Descriptor d{};
+  std::uint64_t x = id * 4 + 0x9E3779B97F4A7C15ull;
+  for (auto& w : d) {
+    x += 0x9E3779B97F4A7C15ull;
+    std::uint64_t z = x;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    w = z ^ (z >> 31);
+  }
+  return d;
+}
+}  // namespace
+
+namespace {
 
 struct Candidate {
   std::uint64_t id;
@@ -181,7 +197,8 @@ Observation Observer::Observe(const World& world, const Eigen::Isometry3d& T_wor
   for (int i : kept) {
     const Candidate& cand = detected[i];
     Feature f;
-    f.match_id = cand.id;
+    f.octave = 0;  // TEMP compile shim: discarded at merge
+    f.descriptor = ShimDescriptor(cand.id);
     f.pixel = cand.uv + sigma_px * Eigen::Vector2d(gauss(rng), gauss(rng));
     const double z = cand.p_c.z();
     const double noisy_depth = z + DepthSigma(z) * gauss(rng);
@@ -196,7 +213,7 @@ Observation Observer::Observe(const World& world, const Eigen::Isometry3d& T_wor
       // Uniform over the other n - 1 features.
       std::size_t j = std::uniform_int_distribution<std::size_t>(0, n - 2)(rng);
       if (j >= i) ++j;
-      out.frame.features[i].match_id = out.true_ids[j];
+      out.frame.features[i].descriptor = ShimDescriptor(out.true_ids[j]);  // TEMP shim
       ++sum.wrong_associations;
     }
   }
