@@ -37,10 +37,12 @@ gimbal:
   initial_pitch_deg: 11.5     # initial depression of the optical axis [deg]
 
 slam:
-  min_inliers: 30             # tracking is lost below this many inliers (issue default)
-  ba_window_size: 5           # keyframes in the local bundle adjustment
-  pixel_sigma: 0.5            # pixel noise the estimator assumes [px] (√δp², Sec. V-B)
-  depth_sigma_coefficient: 1.425e-3  # depth noise it assumes: σ_z = c·z² [1/m] (Sec. V-B)
+  min_inliers: 30             # LOST below this many inliers after TrackLocalMap (ORB-SLAM2 Tracking.cc)
+  ba_max_local_keyframes: 10  # keyframes optimised by local BA (ORB-SLAM2: all covisible; capped for cost)
+  keyframe_min_interval: 3    # frames before the synchronous local mapper counts as idle (stands in for ORB-SLAM2's busy mapper)
+  keyframe_max_interval: 15   # mMaxFrames = camera fps (Tracking.cc; our camera runs at 15 Hz)
+  virtual_baseline: 0.075     # b [m], bf = b·fx (Camera.bf; Kinect v1 baseline 7.5 cm, Khoshelham & Elberink 2012)
+  use_gimbal_prior: false     # gimbal-encoder motion prior (not in ORB-SLAM2)
 
 map:
   resolution: 0.4             # voxel edge length [m] (Table I)

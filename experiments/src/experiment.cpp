@@ -196,10 +196,13 @@ StatusOr<Settings> ReadSettings(const Config& c, std::uint64_t seed) {
   s.sim.initial_pitch = r.Real("gimbal.initial_pitch_deg", -30.0, 80.0) * kDegToRad;
 
   s.slam.min_inliers = r.Int("slam.min_inliers", 3, 10000);
-  s.slam.ba_window_size = r.Int("slam.ba_window_size", 2, 100);
-  // The estimator's own noise model (what it assumes), separate from the simulated sensor's.
-  s.slam.pixel_sigma = r.Real("slam.pixel_sigma", 1e-6, 100.0);
-  s.slam.depth_sigma_coefficient = r.Real("slam.depth_sigma_coefficient", 1e-9, 1.0);
+  s.slam.ba_max_local_keyframes = r.Int("slam.ba_max_local_keyframes", 1, 1000);
+  s.slam.keyframe_min_interval = r.Int("slam.keyframe_min_interval", 0, 1000);
+  s.slam.keyframe_max_interval = r.Int("slam.keyframe_max_interval", 1, 100000);
+  // The estimator's own nominal sensor model (ORB-SLAM2's), never the simulated sensor's noise.
+  s.slam.virtual_baseline = r.Real("slam.virtual_baseline", 1e-3, 10.0);
+  // The gimbal-encoder motion prior is not part of ORB-SLAM2: off unless asked for.
+  s.slam.use_gimbal_prior = r.Bool("slam.use_gimbal_prior");
 
   s.map.resolution = r.Real("map.resolution", 0.01, 100.0);
   const std::string criterion = r.Choice("map.criterion", {"trace", "logdet", "mineig"});

@@ -10,5 +10,11 @@ target_sources(vantage_experiments PRIVATE
   src/sim/trajectory.cpp
   src/sim/world.cpp
   src/sim/world_config.cpp)
-target_sources(vantage_experiments PRIVATE src/slam/rgbd_slam.cpp src/slam/slam_options.cpp)
+target_sources(vantage_experiments PRIVATE
+  src/slam/local_bundle_adjustment.cpp
+  src/slam/local_mapping.cpp
+  src/slam/rgbd_slam.cpp
+  src/slam/slam_map.cpp
+  src/slam/slam_options.cpp
+  src/slam/tracking.cpp)
 target_sources(vantage_experiments PRIVATE src/regression_eval.cpp src/map_eval.cpp src/export.cpp)

@@ -1,5 +1,6 @@
-// The analytic RGB-D residual Jacobians against Ceres autodiff of an independent templated
-// implementation of the same residual (rgbd_residual.h), and the residual against a
+// The analytic RGB-D residual Jacobians (u, v and the virtual right coordinate u_R) against
+// Ceres autodiff of an independent templated implementation of the same residual
+// (rgbd_residual.h) and against central finite differences, and the residual against a
 // hand-computed projection.
 
 #include <ceres/autodiff_cost_function.h>
@@ -18,7 +19,7 @@ PinholeModel Model() {
   m.fy = 625.2;
   m.cx = 320.0;
   m.cy = 240.0;
-  m.inv_pixel_sigma = 2.0;  // σ_p = 0.5 px
+  m.bf = 0.075 * m.fx;  // virtual baseline 7.5 cm
   return m;
 }
 
@@ -36,10 +37,11 @@ void ExpectJacobiansMatchAutodiff(std::uint64_t seed) {
   Measurement z;
   z.pixel = Eigen::Vector2d(300.0 + 10.0 * unit(rng), 200.0 + 10.0 * unit(rng));
   if constexpr (kRows == 3) {
-    z.depth = p_c.z() + 0.05 * unit(rng);
-    z.inv_depth_sigma = 1.0 / (1.425e-3 * z.depth * z.depth);
+    const double depth = p_c.z() + 0.05 * unit(rng);
+    z.has_right = true;
+    z.u_right = z.pixel.x() - model.bf / depth;
   }
-  z.weight = 0.8;
+  z.inv_sigma = 1.0 / std::pow(1.2, static_cast<int>(seed % 8));  // octave seed % 8
 
   double q_data[4] = {q.x(), q.y(), q.z(), q.w()};
   double t_data[3] = {t.x(), t.y(), t.z()};
@@ -75,10 +77,10 @@ void ExpectJacobiansMatchAutodiff(std::uint64_t seed) {
   // Hand-computed residual.
   const double u = model.fx * p_c.x() / p_c.z() + model.cx;
   const double v = model.fy * p_c.y() / p_c.z() + model.cy;
-  EXPECT_NEAR(r_a[0], (u - z.pixel.x()) * model.inv_pixel_sigma * z.weight, 1e-9);
-  EXPECT_NEAR(r_a[1], (v - z.pixel.y()) * model.inv_pixel_sigma * z.weight, 1e-9);
+  EXPECT_NEAR(r_a[0], (u - z.pixel.x()) * z.inv_sigma, 1e-9);
+  EXPECT_NEAR(r_a[1], (v - z.pixel.y()) * z.inv_sigma, 1e-9);
   if constexpr (kRows == 3) {
-    EXPECT_NEAR(r_a[2], (p_c.z() - z.depth) * z.inv_depth_sigma * z.weight, 1e-9);
+    EXPECT_NEAR(r_a[2], (u - model.bf / p_c.z() - z.u_right) * z.inv_sigma, 1e-9);
   }
   double squared = 0.0;
   for (int i = 0; i < kRows; ++i) squared += r_a[i] * r_a[i];
@@ -91,6 +93,58 @@ TEST(RgbdResidual, AnalyticJacobiansMatchAutodiffWithDepth) {
 
 TEST(RgbdResidual, AnalyticJacobiansMatchAutodiffPixelOnly) {
   for (std::uint64_t seed = 21; seed <= 40; ++seed) ExpectJacobiansMatchAutodiff<2>(seed);
+}
+
+// Central differences of the analytic residual in the translation and the point (both
+// Euclidean, so no manifold is involved): checks every row, the u_R row in particular.
+TEST(RgbdResidual, AnalyticJacobiansMatchFiniteDifferences) {
+  std::mt19937_64 rng(77);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const PinholeModel model = Model();
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Quaterniond q(unit(rng), unit(rng), unit(rng), unit(rng));
+    q.normalize();
+    const double q_data[4] = {q.x(), q.y(), q.z(), q.w()};
+    double t_data[3] = {unit(rng), unit(rng), unit(rng)};
+    const Eigen::Vector3d p_c(unit(rng), unit(rng), 1.0 + 3.0 * std::abs(unit(rng)));
+    const Eigen::Vector3d t(t_data[0], t_data[1], t_data[2]);
+    Eigen::Vector3d p_w = q.conjugate() * (p_c - t);
+    Measurement z;
+    z.pixel = Eigen::Vector2d(320.0 + 30.0 * unit(rng), 240.0 + 30.0 * unit(rng));
+    z.has_right = true;
+    z.u_right = z.pixel.x() - model.bf / (p_c.z() + 0.1 * unit(rng));
+    z.inv_sigma = 1.0 / std::pow(1.2, trial % 8);
+    double r[3], jq[12], jt[9], jp[9];
+    EvaluateRgbd<3>(model, z, q_data, t_data, p_w, r, jq, jt, jp);
+    constexpr double kH = 1e-6;
+    for (int c = 0; c < 3; ++c) {
+      double rp[3], rm[3];
+      double tp[3] = {t_data[0], t_data[1], t_data[2]}, tm[3] = {t_data[0], t_data[1], t_data[2]};
+      tp[c] += kH;
+      tm[c] -= kH;
+      EvaluateRgbd<3>(model, z, q_data, tp, p_w, rp, nullptr, nullptr, nullptr);
+      EvaluateRgbd<3>(model, z, q_data, tm, p_w, rm, nullptr, nullptr, nullptr);
+      for (int row = 0; row < 3; ++row) {
+        const double numeric = (rp[row] - rm[row]) / (2.0 * kH);
+        EXPECT_NEAR(jt[row * 3 + c], numeric, 1e-5 * (1.0 + std::abs(numeric))) << "t row " << row;
+      }
+      Eigen::Vector3d pp = p_w, pm = p_w;
+      pp[c] += kH;
+      pm[c] -= kH;
+      EvaluateRgbd<3>(model, z, q_data, t_data, pp, rp, nullptr, nullptr, nullptr);
+      EvaluateRgbd<3>(model, z, q_data, t_data, pm, rm, nullptr, nullptr, nullptr);
+      for (int row = 0; row < 3; ++row) {
+        const double numeric = (rp[row] - rm[row]) / (2.0 * kH);
+        EXPECT_NEAR(jp[row * 3 + c], numeric, 1e-5 * (1.0 + std::abs(numeric))) << "p row " << row;
+      }
+    }
+    // The u_R row differs from the u row exactly by ∂(−bf/z)/∂p^c_z = bf/z² (in p^c).
+    const Eigen::Matrix3d rotation = q.toRotationMatrix();
+    for (int c = 0; c < 3; ++c) {
+      const double expected = (jp[0 * 3 + c] + model.bf / (p_c.z() * p_c.z()) * z.inv_sigma * rotation(2, c));
+      EXPECT_NEAR(jp[2 * 3 + c], expected, 1e-9 * (1.0 + std::abs(expected)));
+    }
+  }
 }
 
 TEST(RgbdResidual, PointBehindCameraGivesFiniteResidual) {

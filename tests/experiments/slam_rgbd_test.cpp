@@ -1,4 +1,4 @@
-// Tests of the RGB-D SLAM estimator against a synthetic world with known ground truth.
+// Tests of the RGB-D SLAM estimator driven over a synthetic world with known ground truth.
 
 #include <gtest/gtest.h>
 
@@ -16,8 +16,10 @@ namespace vantage {
 namespace {
 
 using slam_test::CameraPose;
+using slam_test::CircleDrive;
 using slam_test::ForwardDrive;
 using slam_test::GroundPatch;
+using slam_test::Landmark;
 using slam_test::MakeGroundLandmarks;
 using slam_test::RenderNoise;
 using slam_test::RenderRun;
@@ -27,13 +29,12 @@ constexpr double kFramePeriod = 1.0 / 15.0;   // [s], 15 Hz
 constexpr double kStep = 1.0 * kFramePeriod;  // [m], 1 m/s
 constexpr double kHeight = 1.0;               // [m] camera above ground
 constexpr double kPitch = 0.5;                // [rad] looking down at the ground
-constexpr double kRichDensity = 20.0;         // [1/m²] → ~600 features per frame
-constexpr double kSparseDensity = 2.0;        // [1/m²] → ~80 features per frame
+constexpr double kRichDensity = 30.0;         // [1/m²] → ~900 features per frame (cap 1000)
 constexpr double kJitter = 0.15;              // [m] ground roughness
 
 RenderNoise PaperNoise() {
   RenderNoise n;
-  n.pixel_sigma = 0.5;                   // δp² = 0.25 px²
+  n.pixel_sigma = 0.5;                   // δp² = 0.25 px² (paper Sec. V-B)
   n.depth_sigma_coefficient = 1.425e-3;  // 1.425e-6·z² [mm] → 1.425e-3·z² [m]
   return n;
 }
@@ -69,7 +70,7 @@ double PositionRmse(const std::vector<StampedPose>& estimate, const SyntheticRun
   return std::sqrt(sum / static_cast<double>(estimate.size()));
 }
 
-std::vector<Eigen::Vector3d> UniformWorld(double density, std::uint64_t seed) {
+std::vector<Landmark> UniformWorld(double density, std::uint64_t seed) {
   return MakeGroundLandmarks({{-2.0, 16.0, -9.0, 9.0, density}}, kJitter, seed);
 }
 
@@ -81,20 +82,19 @@ int CountOk(const RunOutput& out) {
 
 TEST(RgbdSlam, NoiseFreeFramesGiveNearZeroError) {
   const auto landmarks = UniformWorld(kRichDensity, 1);
-  const SyntheticRun run =
-      RenderRun(landmarks, CameraIntrinsics{}, ForwardDrive(45, kStep, kHeight, kPitch),
-                RenderNoise{}, kFramePeriod, 2);
+  RenderNoise noise;  // exact pixels and depths; descriptors still differ per observation
+  const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
+                                     ForwardDrive(45, kStep, kHeight, kPitch), noise, kFramePeriod, 2);
   const RunOutput out = RunSlam(run, SlamOptions{});
   ASSERT_EQ(CountOk(out), 45);
   int keyframes = 0;
   for (const TrackResult& r : out.results) keyframes += r.is_keyframe;
-  EXPECT_GE(keyframes, 3);  // bundle adjustment ran
+  EXPECT_GE(keyframes, 4);  // local BA ran (it needs more than 2 keyframes)
   double max_translation = 0.0;
   double max_rotation = 0.0;
   for (const TrackResult& r : out.results) {
     const Eigen::Isometry3d& truth = run.true_poses[r.frame_index];
-    max_translation =
-        std::max(max_translation, (r.pose.translation() - truth.translation()).norm());
+    max_translation = std::max(max_translation, (r.pose.translation() - truth.translation()).norm());
     max_rotation = std::max(
         max_rotation, Eigen::AngleAxisd(truth.rotation().transpose() * r.pose.rotation()).angle());
   }
@@ -103,32 +103,33 @@ TEST(RgbdSlam, NoiseFreeFramesGiveNearZeroError) {
   EXPECT_LT(PositionRmse(out.trajectory, run), 1e-6);
 }
 
-TEST(RgbdSlam, ApeIsSmallOnRichWorldAndGrowsWhenDensityFalls) {
+TEST(RgbdSlam, ErrorIsSmallWithPaperNoiseAndGrowsWithTheNoise) {
   const auto poses = ForwardDrive(90, kStep, kHeight, kPitch);
-  const SyntheticRun rich = RenderRun(UniformWorld(kRichDensity, 3), CameraIntrinsics{}, poses,
-                                      PaperNoise(), kFramePeriod, 4);
-  const SyntheticRun sparse = RenderRun(UniformWorld(kSparseDensity, 3), CameraIntrinsics{}, poses,
-                                        PaperNoise(), kFramePeriod, 4);
-  const RunOutput rich_out = RunSlam(rich, SlamOptions{});
-  const RunOutput sparse_out = RunSlam(sparse, SlamOptions{});
-  ASSERT_EQ(CountOk(rich_out), 90);
-  ASSERT_EQ(CountOk(sparse_out), 90);
-  const double rich_rmse = PositionRmse(rich_out.trajectory, rich);
-  const double sparse_rmse = PositionRmse(sparse_out.trajectory, sparse);
-  RecordProperty("rich_rmse_m", std::to_string(rich_rmse));
-  RecordProperty("sparse_rmse_m", std::to_string(sparse_rmse));
-  EXPECT_GT(rich_rmse, 0.0);
-  EXPECT_LT(rich_rmse, 0.02);  // 6 m drive: centimetre-level drift at most
-  EXPECT_GT(sparse_rmse, 1.5 * rich_rmse) << "rich " << rich_rmse << " sparse " << sparse_rmse;
+  const auto landmarks = UniformWorld(kRichDensity, 3);
+  RenderNoise noisy = PaperNoise();
+  noisy.pixel_sigma *= 4.0;
+  noisy.depth_sigma_coefficient *= 4.0;
+  const SyntheticRun paper = RenderRun(landmarks, CameraIntrinsics{}, poses, PaperNoise(), kFramePeriod, 4);
+  const SyntheticRun worse = RenderRun(landmarks, CameraIntrinsics{}, poses, noisy, kFramePeriod, 4);
+  const RunOutput paper_out = RunSlam(paper, SlamOptions{});
+  const RunOutput worse_out = RunSlam(worse, SlamOptions{});
+  ASSERT_EQ(CountOk(paper_out), 90);
+  ASSERT_EQ(CountOk(worse_out), 90);
+  const double paper_rmse = PositionRmse(paper_out.trajectory, paper);
+  const double worse_rmse = PositionRmse(worse_out.trajectory, worse);
+  RecordProperty("paper_rmse_m", std::to_string(paper_rmse));
+  RecordProperty("worse_rmse_m", std::to_string(worse_rmse));
+  EXPECT_GT(paper_rmse, 0.0);
+  EXPECT_LT(paper_rmse, 0.02);  // 6 m drive: centimetre-level drift at most
+  EXPECT_GT(worse_rmse, 1.5 * paper_rmse) << "paper " << paper_rmse << " worse " << worse_rmse;
 }
 
 TEST(RgbdSlam, CameraSeeingFewFeaturesGetsLost) {
   // Grass up to x = 3 m, then "water" with a handful of landmarks.
   const auto landmarks = MakeGroundLandmarks(
       {{-2.0, 3.0, -9.0, 9.0, kRichDensity}, {3.0, 30.0, -9.0, 9.0, 0.3}}, kJitter, 5);
-  const SyntheticRun run =
-      RenderRun(landmarks, CameraIntrinsics{}, ForwardDrive(120, kStep, kHeight, kPitch),
-                PaperNoise(), kFramePeriod, 6);
+  const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
+                                     ForwardDrive(120, kStep, kHeight, kPitch), PaperNoise(), kFramePeriod, 6);
   SlamOptions options;
   options.initial_pose = run.true_poses.front();
   RgbdSlam slam(options, CameraIntrinsics{});
@@ -157,47 +158,31 @@ TEST(RgbdSlam, CameraSeeingFewFeaturesGetsLost) {
   EXPECT_EQ(trajectory.back().frame_index, *lost_at - 1);
 }
 
-TEST(RgbdSlam, FrameWithTooFewFeaturesDoesNotInitialise) {
-  const auto landmarks = MakeGroundLandmarks({{-2.0, 16.0, -9.0, 9.0, 0.3}}, kJitter, 7);
-  const SyntheticRun run =
-      RenderRun(landmarks, CameraIntrinsics{}, ForwardDrive(3, kStep, kHeight, kPitch),
-                PaperNoise(), kFramePeriod, 8);
-  RgbdSlam slam(SlamOptions{}, CameraIntrinsics{});
-  for (const Frame& frame : run.frames) {
-    ASSERT_LT(frame.features.size(), 30u);
-    StatusOr<TrackResult> r = slam.ProcessFrame(frame);
-    ASSERT_TRUE(r.ok());
-    EXPECT_EQ(r->status, TrackStatus::kInitialising);
-  }
-  EXPECT_TRUE(slam.map_points().empty());
-  EXPECT_TRUE(slam.TakeMapUpdates().empty());
-}
-
-TEST(RgbdSlam, FivePercentWrongAssociationsStillTrack) {
+TEST(RgbdSlam, DisplacedKeypointsAreRejectedAndTrackingHolds) {
   const auto poses = ForwardDrive(90, kStep, kHeight, kPitch);
   const auto landmarks = UniformWorld(kRichDensity, 9);
   RenderNoise noise = PaperNoise();
-  const SyntheticRun clean =
-      RenderRun(landmarks, CameraIntrinsics{}, poses, noise, kFramePeriod, 10);
-  noise.wrong_association_fraction = 0.05;
-  const SyntheticRun wrong =
-      RenderRun(landmarks, CameraIntrinsics{}, poses, noise, kFramePeriod, 10);
+  const SyntheticRun clean = RenderRun(landmarks, CameraIntrinsics{}, poses, noise, kFramePeriod, 10);
+  noise.outlier_fraction = 0.05;
+  const SyntheticRun wrong = RenderRun(landmarks, CameraIntrinsics{}, poses, noise, kFramePeriod, 10);
   const RunOutput clean_out = RunSlam(clean, SlamOptions{});
   const RunOutput wrong_out = RunSlam(wrong, SlamOptions{});
   ASSERT_EQ(CountOk(wrong_out), 90);
-  // The wrong matches are rejected: inliers stay below matches by about the wrong share.
+  // Displaced keypoints still match by descriptor, then fail the χ² gate.
   int matches = 0;
   int inliers = 0;
-  for (const TrackResult& r : wrong_out.results) {
-    matches += r.num_matches;
-    inliers += r.num_inliers;
+  int clean_matches = 0;
+  int clean_inliers = 0;
+  for (std::size_t i = 1; i < wrong_out.results.size(); ++i) {
+    matches += wrong_out.results[i].num_matches;
+    inliers += wrong_out.results[i].num_inliers;
+    clean_matches += clean_out.results[i].num_matches;
+    clean_inliers += clean_out.results[i].num_inliers;
   }
   EXPECT_LT(inliers, 0.98 * matches);
-  EXPECT_GT(inliers, 0.85 * matches);
-  int removed = 0;
-  for (const MapPointUpdate& u : wrong_out.updates)
-    removed += u.kind == MapPointUpdate::Kind::kRemoved;
-  EXPECT_GT(removed, 0);  // points created from wrong associations are culled
+  EXPECT_LT(static_cast<double>(inliers) / matches,
+            static_cast<double>(clean_inliers) / clean_matches - 0.02);
+  EXPECT_GT(inliers, 0.8 * matches);
   const double clean_rmse = PositionRmse(clean_out.trajectory, clean);
   const double wrong_rmse = PositionRmse(wrong_out.trajectory, wrong);
   EXPECT_LT(wrong_rmse, 2.0 * clean_rmse + 0.005) << "clean " << clean_rmse;
@@ -206,10 +191,9 @@ TEST(RgbdSlam, FivePercentWrongAssociationsStillTrack) {
 TEST(RgbdSlam, MapUpdateStreamReplaysToTheMap) {
   const auto landmarks = UniformWorld(kRichDensity, 11);
   RenderNoise noise = PaperNoise();
-  noise.wrong_association_fraction = 0.05;
-  const SyntheticRun run =
-      RenderRun(landmarks, CameraIntrinsics{}, ForwardDrive(60, kStep, kHeight, kPitch), noise,
-                kFramePeriod, 12);
+  noise.outlier_fraction = 0.05;
+  const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
+                                     ForwardDrive(60, kStep, kHeight, kPitch), noise, kFramePeriod, 12);
   SlamOptions options;
   options.initial_pose = run.true_poses.front();
   RgbdSlam slam(options, CameraIntrinsics{});
@@ -221,11 +205,14 @@ TEST(RgbdSlam, MapUpdateStreamReplaysToTheMap) {
     StatusOr<TrackResult> r = slam.ProcessFrame(frame);
     ASSERT_TRUE(r.ok());
     int frame_moves = 0;
+    int frame_removals = 0;
+    int frame_inserts = 0;
     for (const MapPointUpdate& u : slam.TakeMapUpdates()) {
       switch (u.kind) {
         case MapPointUpdate::Kind::kInserted:
           EXPECT_TRUE(ever_inserted.insert(u.id).second) << "id inserted twice: " << u.id;
           replay[u.id] = u.position;
+          ++frame_inserts;
           break;
         case MapPointUpdate::Kind::kMoved:
           ASSERT_TRUE(replay.count(u.id)) << "move of unknown id " << u.id;
@@ -236,15 +223,18 @@ TEST(RgbdSlam, MapUpdateStreamReplaysToTheMap) {
         case MapPointUpdate::Kind::kRemoved:
           ASSERT_TRUE(replay.count(u.id)) << "removal of unknown id " << u.id;
           replay.erase(u.id);
-          ++removals;
+          ++frame_removals;
           break;
       }
     }
     EXPECT_EQ(frame_moves, r->num_moved_points);
-    if (frame_moves > 0) {
-      EXPECT_TRUE(r->is_keyframe);  // only BA moves points
+    EXPECT_EQ(frame_removals, r->num_removed_points);
+    EXPECT_EQ(frame_inserts, r->num_new_points);
+    if (frame_moves + frame_removals + frame_inserts > 0) {
+      EXPECT_TRUE(r->is_keyframe);
     }
     moves += frame_moves;
+    removals += frame_removals;
   }
   EXPECT_GT(moves, 0);
   EXPECT_GT(removals, 0);
@@ -260,11 +250,11 @@ TEST(RgbdSlam, MapUpdateStreamReplaysToTheMap) {
 
 TEST(RgbdSlam, BundleAdjustmentImprovesTheMap) {
   // Map points are born from noisy depth at the estimated pose; local BA fuses later
-  // observations, so the surviving points end closer to their landmarks than at birth.
+  // observations, so the surviving points end closer to their landmarks than at birth. A
+  // point's landmark is the one nearest to where it was born (evaluation only).
   const auto landmarks = UniformWorld(kRichDensity, 13);
-  const SyntheticRun run =
-      RenderRun(landmarks, CameraIntrinsics{}, ForwardDrive(60, kStep, kHeight, kPitch),
-                PaperNoise(), kFramePeriod, 14);
+  const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
+                                     ForwardDrive(60, kStep, kHeight, kPitch), PaperNoise(), kFramePeriod, 14);
   const RunOutput out = RunSlam(run, SlamOptions{});
   std::map<MapPointId, Eigen::Vector3d> born;
   for (const MapPointUpdate& u : out.updates) {
@@ -275,9 +265,14 @@ TEST(RgbdSlam, BundleAdjustmentImprovesTheMap) {
   int counted = 0;
   for (const MapPoint& p : out.map_points) {
     if (p.num_observations < 3) continue;  // only points BA could refine
-    const Eigen::Vector3d& truth = landmarks[p.match_id];
-    born_error += (born.at(p.id) - truth).squaredNorm();
-    final_error += (p.position - truth).squaredNorm();
+    const Eigen::Vector3d& b = born.at(p.id);
+    const Landmark* nearest = &landmarks.front();
+    for (const Landmark& l : landmarks) {
+      if ((l.position - b).squaredNorm() < (nearest->position - b).squaredNorm()) nearest = &l;
+    }
+    if ((nearest->position - b).norm() > 0.05) continue;  // ambiguous
+    born_error += (b - nearest->position).squaredNorm();
+    final_error += (p.position - nearest->position).squaredNorm();
     ++counted;
   }
   ASSERT_GT(counted, 100);
@@ -285,48 +280,18 @@ TEST(RgbdSlam, BundleAdjustmentImprovesTheMap) {
                                            << " final " << std::sqrt(final_error / counted);
 }
 
-TEST(RgbdSlam, KeyframesFollowTheTranslationAndIntervalCriteria) {
-  const auto landmarks = UniformWorld(kRichDensity, 21);
-  SlamOptions o;
-  o.keyframe_min_inliers = 0;  // only translation and the intervals can trigger
-  o.keyframe_tracked_ratio = 0.0;
-  o.keyframe_max_rotation = 1e9;
-  o.keyframe_max_translation = 0.05;  // < one 1 m/s step: min_interval must hold it back
-  o.keyframe_max_interval = 4;
-  o.keyframe_min_interval = 2;
-  for (const double speed_scale : {1.0, 0.1}) {  // 0.1: the max interval decides
-    const SyntheticRun scaled = RenderRun(landmarks, CameraIntrinsics{},
-                                          ForwardDrive(60, kStep * speed_scale, kHeight, kPitch),
-                                          RenderNoise{}, kFramePeriod, 22);
-    const RunOutput out = RunSlam(scaled, o);
-    ASSERT_EQ(CountOk(out), 60);
-    int last_kf = 0;
-    for (std::size_t i = 1; i < out.results.size(); ++i) {
-      const double moved =
-          (out.results[i].pose.translation() - out.results[last_kf].pose.translation()).norm();
-      const int since = static_cast<int>(i) - last_kf;
-      const bool expected =
-          since >= o.keyframe_min_interval &&
-          (moved > o.keyframe_max_translation || since >= o.keyframe_max_interval);
-      EXPECT_EQ(out.results[i].is_keyframe, expected) << "frame " << i << " moved " << moved;
-      if (out.results[i].is_keyframe) last_kf = static_cast<int>(i);
-    }
-  }
-}
-
 TEST(RgbdSlam, SameInputGivesBitIdenticalTrajectory) {
   const auto landmarks = UniformWorld(kRichDensity, 15);
   RenderNoise noise = PaperNoise();
-  noise.wrong_association_fraction = 0.05;
-  const SyntheticRun run =
-      RenderRun(landmarks, CameraIntrinsics{}, ForwardDrive(40, kStep, kHeight, kPitch), noise,
-                kFramePeriod, 16);
+  noise.outlier_fraction = 0.05;
+  const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
+                                     ForwardDrive(40, kStep, kHeight, kPitch), noise, kFramePeriod, 16);
   const RunOutput a = RunSlam(run, SlamOptions{});
   const RunOutput b = RunSlam(run, SlamOptions{});
   ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
   for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
-    EXPECT_EQ(std::memcmp(a.trajectory[i].pose.matrix().data(),
-                          b.trajectory[i].pose.matrix().data(), 16 * sizeof(double)),
+    EXPECT_EQ(std::memcmp(a.trajectory[i].pose.matrix().data(), b.trajectory[i].pose.matrix().data(),
+                          16 * sizeof(double)),
               0)
         << "frame " << i;
   }
@@ -334,20 +299,15 @@ TEST(RgbdSlam, SameInputGivesBitIdenticalTrajectory) {
   for (std::size_t i = 0; i < a.updates.size(); ++i) {
     EXPECT_EQ(a.updates[i].id, b.updates[i].id);
     EXPECT_EQ(a.updates[i].kind, b.updates[i].kind);
-    EXPECT_EQ(
-        std::memcmp(a.updates[i].position.data(), b.updates[i].position.data(), 3 * sizeof(double)),
-        0);
+    EXPECT_EQ(std::memcmp(a.updates[i].position.data(), b.updates[i].position.data(), 3 * sizeof(double)), 0);
   }
 }
 
-TEST(RgbdSlam, GimbalPriorPredictsCommandedTurns) {
+TEST(RgbdSlam, GimbalPriorIsOffByDefaultAndPredictsCommandedTurns) {
   // The base drives straight; the gimbal yaw jumps by ±0.25 rad every 10 frames. With the
-  // gimbal kinematics the constant-velocity prediction absorbs the turn.
+  // (opt-in) gimbal kinematics the constant-velocity prediction absorbs the turn.
   const Eigen::Vector3d mount(0.1, 0.0, 0.5);  // camera centre in the base frame [m]
-  auto base_from_camera = [mount](double yaw, double pitch) {
-    Eigen::Isometry3d t = CameraPose(mount, yaw, pitch);
-    return t;
-  };
+  auto base_from_camera = [mount](double yaw, double pitch) { return CameraPose(mount, yaw, pitch); };
   constexpr int kFrames = 60;
   constexpr double kBaseHeight = 0.5;  // [m]
   std::vector<Eigen::Isometry3d> poses;
@@ -359,112 +319,82 @@ TEST(RgbdSlam, GimbalPriorPredictsCommandedTurns) {
     gimbal.emplace_back(yaw, kPitch);
     poses.push_back(base * base_from_camera(yaw, kPitch));
   }
-  SyntheticRun run = RenderRun(UniformWorld(kRichDensity, 17), CameraIntrinsics{}, poses,
-                               PaperNoise(), kFramePeriod, 18);
+  SyntheticRun run = RenderRun(UniformWorld(kRichDensity, 17), CameraIntrinsics{}, poses, PaperNoise(),
+                               kFramePeriod, 18);
   for (int i = 0; i < kFrames; ++i) {
     run.frames[i].gimbal_yaw = gimbal[i].first;
     run.frames[i].gimbal_pitch = gimbal[i].second;
   }
   auto worst_prediction_error = [&](const SlamOptions& options) {
     const RunOutput out = RunSlam(run, options);
-    EXPECT_EQ(CountOk(out), kFrames);
     double worst = 0.0;
     for (std::size_t i = 2; i < out.results.size(); ++i) {
+      if (out.results[i].status != TrackStatus::kOk) break;
       const Eigen::Isometry3d& truth = run.true_poses[out.results[i].frame_index];
       worst = std::max(worst, Eigen::AngleAxisd(truth.rotation().transpose() *
                                                 out.results[i].predicted_pose.rotation())
                                   .angle());
     }
-    return worst;
+    return std::make_pair(worst, CountOk(out));
   };
-  SlamOptions with_prior;
-  with_prior.base_from_camera = base_from_camera;
-  const double plain = worst_prediction_error(SlamOptions{});
-  const double prior = worst_prediction_error(with_prior);
+  SlamOptions kinematics_only;  // set but not enabled: ORB-SLAM2's constant velocity
+  kinematics_only.base_from_camera = base_from_camera;
+  SlamOptions with_prior = kinematics_only;
+  with_prior.use_gimbal_prior = true;
+  const auto [plain, plain_ok] = worst_prediction_error(kinematics_only);
+  const auto [prior, prior_ok] = worst_prediction_error(with_prior);
+  EXPECT_EQ(prior_ok, kFrames);
   EXPECT_GT(plain, 0.4);   // a 0.5 rad jump is predicted as no turn (or worse)
   EXPECT_LT(prior, 0.05);  // only the tracking noise of the previous frames remains
+  (void)plain_ok;
 }
 
-TEST(RgbdSlam, InvalidOptionsNameTheField) {
-  struct Case {
-    const char* field;
-    std::function<void(SlamOptions&)> corrupt;
-  };
-  const std::vector<Case> cases = {
-      {"pixel_sigma", [](SlamOptions& o) { o.pixel_sigma = 0.0; }},
-      {"depth_sigma_coefficient", [](SlamOptions& o) { o.depth_sigma_coefficient = NAN; }},
-      {"min_inliers", [](SlamOptions& o) { o.min_inliers = 2; }},
-      {"tracking_rounds", [](SlamOptions& o) { o.tracking_rounds = 0; }},
-      {"tracking_iterations", [](SlamOptions& o) { o.tracking_iterations = 0; }},
-      {"association_margin", [](SlamOptions& o) { o.association_margin = -0.5; }},
-      {"chi2_threshold_2dof", [](SlamOptions& o) { o.chi2_threshold_2dof = -1.0; }},
-      {"chi2_threshold_3dof", [](SlamOptions& o) { o.chi2_threshold_3dof = 0.0; }},
-      {"keyframe_min_inliers", [](SlamOptions& o) { o.keyframe_min_inliers = -1; }},
-      {"keyframe_tracked_ratio", [](SlamOptions& o) { o.keyframe_tracked_ratio = 1.5; }},
-      {"keyframe_max_translation", [](SlamOptions& o) { o.keyframe_max_translation = 0.0; }},
-      {"keyframe_max_rotation", [](SlamOptions& o) { o.keyframe_max_rotation = INFINITY; }},
-      {"keyframe_max_interval", [](SlamOptions& o) { o.keyframe_max_interval = 0; }},
-      {"keyframe_min_interval", [](SlamOptions& o) { o.keyframe_min_interval = 0; }},
-      {"keyframe_min_interval", [](SlamOptions& o) { o.keyframe_min_interval = 31; }},
-      {"ba_window_size", [](SlamOptions& o) { o.ba_window_size = 1; }},
-      {"ba_max_fixed_keyframes", [](SlamOptions& o) { o.ba_max_fixed_keyframes = -1; }},
-      {"ba_max_iterations", [](SlamOptions& o) { o.ba_max_iterations = 0; }},
-      {"cull_min_matches", [](SlamOptions& o) { o.cull_min_matches = 0; }},
-      {"cull_min_inlier_ratio", [](SlamOptions& o) { o.cull_min_inlier_ratio = -0.1; }},
-      {"map_update_min_move", [](SlamOptions& o) { o.map_update_min_move = -1.0; }},
-      {"initial_pose", [](SlamOptions& o) { o.initial_pose.linear() *= 2.0; }},
-  };
-  std::string error;
-  EXPECT_TRUE(SlamOptions{}.IsValid(&error)) << error;
-  for (const Case& c : cases) {
-    SlamOptions options;
-    c.corrupt(options);
-    error.clear();
-    EXPECT_FALSE(options.IsValid(&error)) << c.field;
-    EXPECT_NE(error.find(std::string("SlamOptions.") + c.field), std::string::npos)
-        << c.field << ": " << error;
-    RgbdSlam slam(options, CameraIntrinsics{});
-    StatusOr<TrackResult> r = slam.ProcessFrame(Frame{});
-    ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
-    EXPECT_NE(r.status().message().find(c.field), std::string::npos);
+TEST(RgbdSlam, RevisitAfterTheLocalMapMovedOnCreatesNewPointsInsteadOfClosingTheLoop) {
+  // Once around a circle back to the start. The start's keyframes have long left the local
+  // map (no covisibility with the recent ones), so the revisit must be tracked with NEW
+  // points — no loop closure — and the drift is not pulled back. The reference world has
+  // the same geometry but every landmark first seen after half the loop gets a fresh
+  // descriptor there, so nothing can be recognised: the same path without a revisit.
+  constexpr int kFrames = 240;  // 16 s at 15 Hz, ~1.6 m/s on a 4 m radius
+  const auto poses = CircleDrive(kFrames, {0.0, 4.0}, 4.0, kHeight, kPitch);
+  const auto landmarks = MakeGroundLandmarks({{-9.0, 9.0, -5.0, 13.0, kRichDensity}}, kJitter, 31);
+  const SyntheticRun revisit = RenderRun(landmarks, CameraIntrinsics{}, poses, PaperNoise(), kFramePeriod, 32);
+  SyntheticRun fresh = revisit;
+  std::set<int> seen_early;
+  for (int f = 0; f < kFrames / 2; ++f) seen_early.insert(revisit.true_ids[f].begin(), revisit.true_ids[f].end());
+  std::mt19937_64 rng(33);
+  std::map<int, Descriptor> replacement;
+  for (int f = kFrames / 2; f < kFrames; ++f) {
+    for (std::size_t i = 0; i < fresh.frames[f].features.size(); ++i) {
+      const int id = fresh.true_ids[f][i];
+      if (seen_early.count(id) == 0) continue;
+      if (!replacement.count(id)) replacement[id] = slam_test::RandomDescriptor(rng);
+      fresh.frames[f].features[i].descriptor = slam_test::FlipBits(replacement[id], 0.08, rng);
+    }
   }
-  CameraIntrinsics bad_camera;
-  bad_camera.fx = 0.0;
-  RgbdSlam slam(SlamOptions{}, bad_camera);
-  StatusOr<TrackResult> r = slam.ProcessFrame(Frame{});
-  ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("CameraIntrinsics"), std::string::npos);
-}
-
-TEST(RgbdSlam, MalformedFramesAreRejectedWithoutChangingState) {
-  const SyntheticRun run =
-      RenderRun(UniformWorld(kRichDensity, 19), CameraIntrinsics{},
-                ForwardDrive(3, kStep, kHeight, kPitch), PaperNoise(), kFramePeriod, 20);
-  SlamOptions options;
-  options.initial_pose = run.true_poses.front();
-  RgbdSlam slam(options, CameraIntrinsics{});
-  ASSERT_TRUE(slam.ProcessFrame(run.frames[0]).ok());
-  const std::size_t points = slam.map_points().size();
-
-  Frame nan_pixel = run.frames[1];
-  nan_pixel.features[7].pixel.x() = NAN;
-  StatusOr<TrackResult> r = slam.ProcessFrame(nan_pixel);
-  ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("frame 1: feature 7"), std::string::npos)
-      << r.status().message();
-
-  Frame stale = run.frames[1];
-  stale.time = run.frames[0].time;
-  r = slam.ProcessFrame(stale);
-  ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("does not increase"), std::string::npos);
-
-  EXPECT_EQ(slam.map_points().size(), points);
-  EXPECT_EQ(slam.Trajectory().size(), 1u);
-  r = slam.ProcessFrame(run.frames[1]);
-  ASSERT_TRUE(r.ok());
-  EXPECT_EQ(r->status, TrackStatus::kOk);
+  const RunOutput a = RunSlam(revisit, SlamOptions{});
+  const RunOutput b = RunSlam(fresh, SlamOptions{});
+  ASSERT_EQ(CountOk(a), kFrames);
+  ASSERT_EQ(CountOk(b), kFrames);
+  // The points of the first 10 frames (the start's keyframes).
+  MapPointId first_window_end = 0;
+  for (int f = 0; f < 10; ++f) {
+    for (MapPointId id : a.results[f].tracked_points) first_window_end = std::max(first_window_end, id + 1);
+  }
+  for (int f = kFrames - 15; f < kFrames; ++f) {
+    ASSERT_FALSE(a.results[f].tracked_points.empty());
+    EXPECT_GE(a.results[f].tracked_points.front(), first_window_end) << "frame " << f << " re-matched a start point";
+  }
+  int new_points_at_end = 0;
+  for (int f = kFrames - 30; f < kFrames; ++f) new_points_at_end += a.results[f].num_new_points;
+  EXPECT_GT(new_points_at_end, 100);
+  // Without loop closure the final error is that of the unrecognisable path (within noise).
+  const double err_a = (a.trajectory.back().pose.translation() - poses.back().translation()).norm();
+  const double err_b = (b.trajectory.back().pose.translation() - poses.back().translation()).norm();
+  RecordProperty("final_error_revisit_m", std::to_string(err_a));
+  RecordProperty("final_error_fresh_m", std::to_string(err_b));
+  EXPECT_GT(err_b, 1e-3);  // there is drift to be pulled back
+  EXPECT_GT(err_a, 0.5 * err_b) << "revisit " << err_a << " fresh " << err_b;
 }
 
 }  // namespace

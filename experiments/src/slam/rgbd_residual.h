@@ -1,14 +1,18 @@
 #pragma once
-// Internal: the whitened RGB-D observation residual of rgbd_slam.h,
+// Internal: the RGB-D observation residual of rgbd_slam.h in ORB-SLAM2's stereo form
+// (g2o::EdgeStereoSE3ProjectXYZ / EdgeStereoSE3ProjectXYZOnlyPose, used for RGB-D by
+// Optimizer::PoseOptimization and Optimizer::LocalBundleAdjustment):
 //
-//   p^c = q_cw ⊗ p^w + t_cw,   r = [(π(p^c) - u)/σ_p, (p^c_z - d)/σ_z(d)] · weight,
+//   p^c = q_cw ⊗ p^w + t_cw,
+//   r   = [ f_x x/z + c_x − u,  f_y y/z + c_y − v,  f_x x/z + c_x − bf/z − u_R ] / σ,
 //
-// as analytic Ceres cost functions (TrackingCost: pose only, point constant; BundleCost:
-// pose and point) used by the estimator, and as templated autodiff functors
-// (TrackingResidual, BundleResidual) that the tests use as an independent reference for
-// the analytic Jacobians. q_cw is stored in Eigen's coefficient order (x, y, z, w), matching
-// ceres::EigenQuaternionManifold; the rotation is evaluated with Eigen's formula
-// p + 2w (v×p) + 2 v×(v×p), v = (x, y, z), and differentiated in all four coefficients.
+// u_R = u − bf/d the virtual right coordinate of a feature with depth d (Frame::
+// ComputeStereoFromRGBD), σ = scale_factor^octave px the nominal per-level deviation
+// (information I/σ² = Frame::mvInvLevelSigma2). Without depth the third row is dropped
+// (ORB-SLAM2's monocular edge). Analytic Ceres costs (TrackingCost: pose only; BundleCost:
+// pose and point) are used by the estimator; the templated functors (TrackingResidual,
+// BundleResidual) are an independent reference for the tests. q_cw is in Eigen order
+// (x, y, z, w), matching ceres::EigenQuaternionManifold.
 
 #include <ceres/sized_cost_function.h>
 
@@ -17,9 +21,8 @@
 
 namespace vantage::slam_internal {
 
-// Predicted depths below this are clamped in the projection so that a grossly wrong pose
-// (a point behind the camera) yields a huge, finite residual that the robust loss and the
-// χ² gate reject, instead of a division by ~0. [m]
+// Predicted depths below this are clamped so that a grossly wrong pose (a point behind the
+// camera) yields a huge, finite residual that the robust loss and χ² gate reject. [m]
 inline constexpr double kMinPredictedDepth = 1e-3;
 
 struct PinholeModel {
@@ -27,32 +30,29 @@ struct PinholeModel {
   double fy = 0.0;
   double cx = 0.0;
   double cy = 0.0;
-  double inv_pixel_sigma = 0.0;
+  double bf = 0.0;  // virtual baseline × fx [m·px] (Frame::mbf)
 };
 
 struct Measurement {
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
-  double depth = 0.0;            // <= 0: no depth, the residual has 2 rows
-  double inv_depth_sigma = 0.0;  // 1/σ_z(depth), used iff depth > 0
-  // Extra whitening factor of all rows: 1 in bundle adjustment; in tracking it folds in the
-  // (approximate) uncertainty of the fixed map point, see rgbd_slam.cpp.
-  double weight = 1.0;
-  bool has_depth() const { return depth > 0.0; }
+  double u_right = 0.0;     // u − bf/d; used iff has_right
+  bool has_right = false;   // the feature had a valid depth
+  double inv_sigma = 1.0;   // 1/σ of the feature's pyramid level [1/px]
+  int rows() const { return has_right ? 3 : 2; }
 };
 
-// kRows = 2 (pixel only) or 3 (pixel + depth).
+// kRows = 2 (no depth) or 3 (with the virtual right coordinate).
 template <int kRows, typename T>
 void WhitenedResidual(const PinholeModel& model, const Measurement& z,
                       const Eigen::Matrix<T, 3, 1>& p_c, T* residual) {
   static_assert(kRows == 2 || kRows == 3);
   T depth = p_c.z();
   if (depth < T(kMinPredictedDepth)) depth = T(kMinPredictedDepth);
-  const T pixel_scale = T(model.inv_pixel_sigma * z.weight);
-  residual[0] = (T(model.fx) * p_c.x() / depth + T(model.cx) - T(z.pixel.x())) * pixel_scale;
-  residual[1] = (T(model.fy) * p_c.y() / depth + T(model.cy) - T(z.pixel.y())) * pixel_scale;
-  if constexpr (kRows == 3) {
-    residual[2] = (p_c.z() - T(z.depth)) * T(z.inv_depth_sigma * z.weight);
-  }
+  const T s = T(z.inv_sigma);
+  const T u = T(model.fx) * p_c.x() / depth + T(model.cx);
+  residual[0] = (u - T(z.pixel.x())) * s;
+  residual[1] = (T(model.fy) * p_c.y() / depth + T(model.cy) - T(z.pixel.y())) * s;
+  if constexpr (kRows == 3) residual[2] = (u - T(model.bf) / depth - T(z.u_right)) * s;
 }
 
 template <typename T>
@@ -94,18 +94,23 @@ struct BundleResidual {
   Measurement measurement;
 };
 
-// ‖r‖² at double precision (the χ² statistic of one observation).
+// ‖r‖² (the χ² statistic of one observation, ORB-SLAM2's edge chi2()).
 inline double SquaredWhitenedError(const PinholeModel& model, const Measurement& z,
                                    const double* q_cw, const double* t_cw,
                                    const Eigen::Vector3d& p_w) {
   const Eigen::Vector3d p_c = CameraFromWorld(q_cw, t_cw, p_w);
   double r[3] = {0.0, 0.0, 0.0};
-  if (z.has_depth()) {
+  if (z.has_right) {
     WhitenedResidual<3>(model, z, p_c, r);
   } else {
     WhitenedResidual<2>(model, z, p_c, r);
   }
   return r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+}
+
+// Predicted depth of the point (ORB-SLAM2's isDepthPositive test in local BA).
+inline double PredictedDepth(const double* q_cw, const double* t_cw, const Eigen::Vector3d& p_w) {
+  return CameraFromWorld(q_cw, t_cw, p_w).z();
 }
 
 // Analytic residual and Jacobians (row-major, Ceres layout); null Jacobians are skipped.
@@ -121,23 +126,27 @@ void EvaluateRgbd(const PinholeModel& model, const Measurement& z, const double*
   const bool clamped = p_c.z() < kMinPredictedDepth;
   const double depth = clamped ? kMinPredictedDepth : p_c.z();
   const double inv_depth = 1.0 / depth;
-  const double pixel_scale = model.inv_pixel_sigma * z.weight;
-  const double depth_scale = z.inv_depth_sigma * z.weight;
-  residual[0] = (model.fx * p_c.x() * inv_depth + model.cx - z.pixel.x()) * pixel_scale;
-  residual[1] = (model.fy * p_c.y() * inv_depth + model.cy - z.pixel.y()) * pixel_scale;
-  if constexpr (kRows == 3) residual[2] = (p_c.z() - z.depth) * depth_scale;
+  const double s = z.inv_sigma;
+  const double u = model.fx * p_c.x() * inv_depth + model.cx;
+  residual[0] = (u - z.pixel.x()) * s;
+  residual[1] = (model.fy * p_c.y() * inv_depth + model.cy - z.pixel.y()) * s;
+  if constexpr (kRows == 3) residual[2] = (u - model.bf * inv_depth - z.u_right) * s;
   if (jacobian_q == nullptr && jacobian_t == nullptr && jacobian_p == nullptr) return;
 
   // ∂r/∂p^c.
   Eigen::Matrix<double, kRows, 3> d_residual;
   d_residual.setZero();
-  d_residual(0, 0) = model.fx * inv_depth * pixel_scale;
-  d_residual(1, 1) = model.fy * inv_depth * pixel_scale;
+  d_residual(0, 0) = model.fx * inv_depth * s;
+  d_residual(1, 1) = model.fy * inv_depth * s;
   if (!clamped) {
-    d_residual(0, 2) = -model.fx * p_c.x() * inv_depth * inv_depth * pixel_scale;
-    d_residual(1, 2) = -model.fy * p_c.y() * inv_depth * inv_depth * pixel_scale;
+    d_residual(0, 2) = -model.fx * p_c.x() * inv_depth * inv_depth * s;
+    d_residual(1, 2) = -model.fy * p_c.y() * inv_depth * inv_depth * s;
   }
-  if constexpr (kRows == 3) d_residual(2, 2) = depth_scale;
+  if constexpr (kRows == 3) {
+    // u_R(p^c) = f_x x/z + c_x − bf/z: ∂/∂x = f_x/z, ∂/∂z = (−f_x x + bf)/z².
+    d_residual(2, 0) = d_residual(0, 0);
+    if (!clamped) d_residual(2, 2) = (-model.fx * p_c.x() + model.bf) * inv_depth * inv_depth * s;
+  }
 
   using RowMajor3 = Eigen::Matrix<double, kRows, 3, Eigen::RowMajor>;
   using RowMajor4 = Eigen::Matrix<double, kRows, 4, Eigen::RowMajor>;

@@ -76,52 +76,68 @@ using MapPointId = std::uint64_t;
 
 struct SlamOptions {
   // World←camera pose given to the frame that initialises the map (evaluation aligns the
-  // trajectories anyway; tests pass the true first pose).
+  // trajectories anyway; tests pass the true first pose). ORB-SLAM2 uses the identity.
   Eigen::Isometry3d initial_pose = Eigen::Isometry3d::Identity();
 
-  // --- Measurement model (paper Sec. V-B) ---
-  double pixel_sigma = 0.5;                   // σ_p [px]: δp² = 0.25 px²
-  double depth_sigma_coefficient = 1.425e-3;  // c_z [1/m]: σ_z = c_z·z² (1.425e-6·z², mm)
+  // --- Sensor model (nominal, ORB-SLAM2's; never the simulator's true noise) ---
+  // The extractor's pyramid (must match the Frames' octaves): TUM1.yaml nLevels 8,
+  // scaleFactor 1.2. A feature of octave o has σ = scale_factor^o px (Frame::mvLevelSigma2).
+  FeaturePyramid pyramid;
+  // Virtual stereo baseline b [m]; bf = b·fx (Camera.bf). Kinect v1's projector–camera
+  // baseline ≈ 7.5 cm (Khoshelham & Elberink 2012); TUM1.yaml: bf 40 / fx 517.3 = 0.077 m.
+  double virtual_baseline = 0.075;
+  // A depth is "close" below close_depth_baselines × b (TUM1.yaml ThDepth 40, Tracking.cc
+  // mThDepth = bf·ThDepth/fx): 3 m by default.
+  double close_depth_baselines = 40.0;
 
-  // --- Tracking ---
-  int min_inliers = 30;          // fewer inliers after tracking → LOST (issue 5 default)
-  int tracking_rounds = 4;       // optimise / χ²-test rounds (ORB-SLAM2 PoseOptimization)
-  int tracking_iterations = 10;  // Levenberg-Marquardt iterations per round
-  // A match is a candidate only if its map point, at the predicted pose, lies in front of
-  // the camera and projects inside the image grown by this fraction of its size per side
-  // (the projection-search gate of a real front end; generous, so a gimbal jerk without the
-  // prior keeps its matches).
-  double association_margin = 0.5;
-  double chi2_threshold_2dof = 5.991;  // 95 % gate of χ²(2), pixel-only observations
-  double chi2_threshold_3dof = 7.815;  // 95 % gate of χ²(3), pixel + depth observations
-  // Optional gimbal kinematics for the motion prior: the camera pose relative to the robot
-  // base for the encoder angles (yaw, pitch) of a Frame. When set, constant velocity is
-  // applied to the base pose T_wb = T_wc·T_bc⁻¹ and the new frame's T_bc is composed on, so
-  // a commanded gimbal turn does not look like a motion. Empty: constant velocity of the
-  // camera itself (ORB-SLAM2).
+  // --- Initialisation (Tracking::StereoInitialization) ---
+  int min_init_features = 500;  // a frame initialises only with more keypoints than this
+
+  // --- Tracking (Tracking::TrackWithMotionModel, TrackLocalMap) ---
+  double motion_search_radius = 15.0;  // th of TrackWithMotionModel for RGB-D [px @ level 0]
+  int motion_min_matches = 20;         // < this: search again with 2·th; still < this: fail
+  int motion_min_inliers = 10;         // TrackWithMotionModel needs nmatchesMap >= 10
+  double local_search_radius = 3.0;    // th of SearchLocalPoints for RGB-D (× 2.5 or 4.0)
+  int descriptor_max_distance = 100;   // ORBmatcher::TH_HIGH
+  double nn_ratio = 0.8;               // SearchLocalPoints: ORBmatcher matcher(0.8)
+  double view_cos_limit = 0.5;         // isInFrustum(pMP, 0.5)
+  int local_map_neighbours = 10;       // UpdateLocalKeyFrames: GetBestCovisibilityKeyFrames(10)
+  int local_map_max_keyframes = 80;    // UpdateLocalKeyFrames stops adding above 80
+  int covisibility_min_weight = 15;    // KeyFrame::UpdateConnections: th = 15 shared points
+  int min_inliers = 30;                // TrackLocalMap: fewer inliers → LOST
+  int tracking_rounds = 4;             // Optimizer::PoseOptimization: 4 rounds …
+  int tracking_iterations = 10;        // … of 10 iterations (its[4])
+  int tracking_robust_rounds = 3;      // Huber in rounds 0..2, removed at it == 2
+  double chi2_mono = 5.991;            // χ²(2) 95 % gate (chi2Mono)
+  double chi2_rgbd = 7.815;            // χ²(3) 95 % gate (chi2Stereo)
+  // Optional gimbal kinematics for the motion prior (not in ORB-SLAM2, OFF by default): the
+  // camera pose relative to the robot base for encoder angles (yaw, pitch). Used only when
+  // use_gimbal_prior is true: constant velocity is then applied to the base pose
+  // T_wb = T_wc·T_bc⁻¹ and the new frame's T_bc is composed on.
+  bool use_gimbal_prior = false;
   std::function<Eigen::Isometry3d(double yaw, double pitch)> base_from_camera;
 
-  // --- Keyframe selection (ORB-SLAM2-like; see the header comment, step 3) ---
-  int keyframe_min_inliers = 100;          // fewer tracked points → keyframe (new points needed)
-  double keyframe_tracked_ratio = 0.75;    // ORB-SLAM2 thRefRatio for RGB-D
-  double keyframe_max_translation = 0.25;  // [m] since the last keyframe
-  double keyframe_max_rotation = 0.26;     // [rad] (≈15°) since the last keyframe
-  int keyframe_max_interval = 30;          // [frames] (ORB-SLAM2: fps)
-  // [frames] the ratio, translation, rotation and interval triggers wait this long after a
-  // keyframe (the min-inliers trigger does not). It stands in for ORB-SLAM2's busy local
-  // mapper, and keeps a frame-capped feature set whose subset changes every frame (more
-  // landmarks visible than max features) from making every frame a keyframe.
+  // --- Keyframes (Tracking::NeedNewKeyFrame, CreateNewKeyFrame) ---
+  double keyframe_tracked_ratio = 0.75;  // thRefRatio (0.4 while the map has < 2 keyframes)
+  int keyframe_max_interval = 15;        // mMaxFrames = camera fps (ours: 15 Hz) → c1a
+  // [frames] after a keyframe before the local mapper counts as idle again (c1b). Local
+  // mapping runs synchronously here (determinism); this stands in for ORB-SLAM2's mapper
+  // being busy (mMinFrames = 0 there, the mapper's own run time gives the spacing).
   int keyframe_min_interval = 3;
+  int keyframe_close_tracked = 100;   // bNeedToInsertClose: nTrackedClose < 100 …
+  int keyframe_close_untracked = 70;  // … && nNonTrackedClose > 70
+  int keyframe_min_new_points = 100;  // CreateNewKeyFrame: beyond ThDepth stop after 100 points
 
-  // --- Local bundle adjustment ---
-  int ba_window_size = 5;          // keyframes optimised (including the new one), >= 2
-  int ba_max_fixed_keyframes = 2;  // older keyframes contributing fixed-pose residuals
-  int ba_max_iterations = 5;       // LM iterations (ORB-SLAM2 local BA: 5 + 10)
-
-  // --- Map maintenance ---
-  int cull_min_matches = 5;            // matches before the inlier-ratio test applies
-  double cull_min_inlier_ratio = 0.5;  // inliers / matches below this → point removed
-  double map_update_min_move = 1e-3;   // [m] moves smaller than this are not reported
+  // --- Local mapping (LocalMapping::MapPointCulling, Optimizer::LocalBundleAdjustment) ---
+  double cull_min_found_ratio = 0.25;  // found / visible below this → point removed
+  int cull_max_observations = 3;       // nThObs (RGB-D): <= this after 2 keyframes → removed
+  // Keyframes optimised by local BA: the new one and its best covisible ones (ORB-SLAM2:
+  // all covisible; capped here to bound the cost).
+  int ba_max_local_keyframes = 10;
+  int ba_max_fixed_keyframes = 10;  // keyframes observing local points, held fixed (capped)
+  int ba_iterations = 5;            // optimize(5) with Huber …
+  int ba_refine_iterations = 10;    // … outliers removed, optimize(10) without it
+  double map_update_min_move = 1e-3;  // [m] moves smaller than this are not reported
 
   // True iff every field is in range; otherwise *error (if non-null) names the field.
   bool IsValid(std::string* error) const;
@@ -141,12 +157,13 @@ struct TrackResult {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // world←camera estimate (kOk)
   Eigen::Isometry3d predicted_pose = Eigen::Isometry3d::Identity();  // motion prior used
   int num_features = 0;                                              // features in the frame
-  int num_matches = 0;  // features associated with an existing map point
-  int num_inliers = 0;  // matches passing the χ² gate after tracking
+  int num_matches = 0;  // features associated with a map point before the local-map pose
+  int num_inliers = 0;  // matches passing the χ² gate after TrackLocalMap
   bool is_keyframe = false;
   int num_new_points = 0;      // map points created at this keyframe
   int num_moved_points = 0;    // map points whose move was reported after this frame's BA
   int num_removed_points = 0;  // map points culled at this keyframe
+  std::vector<MapPointId> tracked_points;  // inlier map points of this frame, ascending
 };
 
 struct MapPointUpdate {
@@ -159,7 +176,6 @@ const char* MapPointUpdateKindName(MapPointUpdate::Kind kind);
 
 struct MapPoint {
   MapPointId id = 0;
-  std::uint64_t match_id = 0;  // descriptor (Feature::match_id) it was created from
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // world, current estimate
   int num_observations = 0;                            // keyframes observing it
 };
