@@ -125,9 +125,10 @@ TEST(RgbdSlam, ErrorIsSmallWithPaperNoiseAndGrowsWithTheNoise) {
 }
 
 TEST(RgbdSlam, CameraSeeingFewFeaturesGetsLost) {
-  // Grass up to x = 3 m, then "water" with a handful of landmarks.
+  // Dense grass up to x = 4 m (enough keypoints to initialise), then "water" with a
+  // handful of landmarks.
   const auto landmarks = MakeGroundLandmarks(
-      {{-2.0, 3.0, -9.0, 9.0, kRichDensity}, {3.0, 30.0, -9.0, 9.0, 0.3}}, kJitter, 5);
+      {{-2.0, 4.0, -9.0, 9.0, 2.0 * kRichDensity}, {4.0, 30.0, -9.0, 9.0, 0.3}}, kJitter, 5);
   const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
                                      ForwardDrive(120, kStep, kHeight, kPitch), PaperNoise(), kFramePeriod, 6);
   SlamOptions options;
@@ -249,30 +250,47 @@ TEST(RgbdSlam, MapUpdateStreamReplaysToTheMap) {
 }
 
 TEST(RgbdSlam, BundleAdjustmentImprovesTheMap) {
-  // Map points are born from noisy depth at the estimated pose; local BA fuses later
-  // observations, so the surviving points end closer to their landmarks than at birth. A
-  // point's landmark is the one nearest to where it was born (evaluation only).
+  // Map points are born from one noisy depth at the estimated pose; local BA fuses later
+  // observations, so the surviving points end closer to their landmarks than at birth —
+  // when the noise is what the estimator assumes (ORB-SLAM2's nominal σ = 1.2^octave px on
+  // u, v and u_R; the paper's Kinect depth is far better than that model says at short
+  // range, and BA, trusting parallax more, need not improve such a point). A point's
+  // landmark is that of the feature it was born from (evaluation only).
   const auto landmarks = UniformWorld(kRichDensity, 13);
+  RenderNoise nominal;
+  nominal.pixel_sigma = 1.0;
+  nominal.disparity_sigma = 1.0;
   const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
-                                     ForwardDrive(60, kStep, kHeight, kPitch), PaperNoise(), kFramePeriod, 14);
-  const RunOutput out = RunSlam(run, SlamOptions{});
-  std::map<MapPointId, Eigen::Vector3d> born;
-  for (const MapPointUpdate& u : out.updates) {
-    if (u.kind == MapPointUpdate::Kind::kInserted) born[u.id] = u.position;
+                                     ForwardDrive(60, kStep, kHeight, kPitch), nominal, kFramePeriod, 14);
+  SlamOptions options;
+  options.initial_pose = run.true_poses.front();
+  RgbdSlam slam(options, CameraIntrinsics{});
+  const CameraIntrinsics k;
+  std::map<MapPointId, std::pair<Eigen::Vector3d, int>> born;  // position, landmark
+  for (std::size_t f = 0; f < run.frames.size(); ++f) {
+    StatusOr<TrackResult> r = slam.ProcessFrame(run.frames[f]);
+    ASSERT_TRUE(r.ok());
+    ASSERT_EQ(r->status, TrackStatus::kOk);
+    for (const MapPointUpdate& u : slam.TakeMapUpdates()) {
+      if (u.kind != MapPointUpdate::Kind::kInserted) continue;
+      for (std::size_t i = 0; i < run.frames[f].features.size(); ++i) {
+        const Feature& feature = run.frames[f].features[i];
+        if (feature.depth <= 0.0) continue;
+        if ((r->pose * k.Unproject(feature.pixel, feature.depth) - u.position).norm() < 1e-9) {
+          born[u.id] = {u.position, run.true_ids[f][i]};
+          break;
+        }
+      }
+    }
   }
   double born_error = 0.0;
   double final_error = 0.0;
   int counted = 0;
-  for (const MapPoint& p : out.map_points) {
+  for (const MapPoint& p : slam.map_points()) {
     if (p.num_observations < 3) continue;  // only points BA could refine
-    const Eigen::Vector3d& b = born.at(p.id);
-    const Landmark* nearest = &landmarks.front();
-    for (const Landmark& l : landmarks) {
-      if ((l.position - b).squaredNorm() < (nearest->position - b).squaredNorm()) nearest = &l;
-    }
-    if ((nearest->position - b).norm() > 0.05) continue;  // ambiguous
-    born_error += (b - nearest->position).squaredNorm();
-    final_error += (p.position - nearest->position).squaredNorm();
+    const auto& [position, landmark] = born.at(p.id);
+    born_error += (position - landmarks[landmark].position).squaredNorm();
+    final_error += (p.position - landmarks[landmark].position).squaredNorm();
     ++counted;
   }
   ASSERT_GT(counted, 100);
@@ -329,11 +347,11 @@ TEST(RgbdSlam, GimbalPriorIsOffByDefaultAndPredictsCommandedTurns) {
     const RunOutput out = RunSlam(run, options);
     double worst = 0.0;
     for (std::size_t i = 2; i < out.results.size(); ++i) {
-      if (out.results[i].status != TrackStatus::kOk) break;
       const Eigen::Isometry3d& truth = run.true_poses[out.results[i].frame_index];
       worst = std::max(worst, Eigen::AngleAxisd(truth.rotation().transpose() *
                                                 out.results[i].predicted_pose.rotation())
                                   .angle());
+      if (out.results[i].status != TrackStatus::kOk) break;  // up to the first LOST frame
     }
     return std::make_pair(worst, CountOk(out));
   };
@@ -352,26 +370,33 @@ TEST(RgbdSlam, GimbalPriorIsOffByDefaultAndPredictsCommandedTurns) {
 TEST(RgbdSlam, RevisitAfterTheLocalMapMovedOnCreatesNewPointsInsteadOfClosingTheLoop) {
   // Once around a circle back to the start. The start's keyframes have long left the local
   // map (no covisibility with the recent ones), so the revisit must be tracked with NEW
-  // points — no loop closure — and the drift is not pulled back. The reference world has
-  // the same geometry but every landmark first seen after half the loop gets a fresh
-  // descriptor there, so nothing can be recognised: the same path without a revisit.
+  // points — no loop closure — and the drift is not pulled back. The reference run has the
+  // same geometry and noise, but the landmarks seen at the start (frames < 30) and not since
+  // (until frame 200) wear fresh descriptors from frame 200 on, so nothing can be
+  // recognised: the same path without a revisit.
   constexpr int kFrames = 240;  // 16 s at 15 Hz, ~1.6 m/s on a 4 m radius
+  constexpr int kStart = 30;
+  constexpr int kReturn = 200;
   const auto poses = CircleDrive(kFrames, {0.0, 4.0}, 4.0, kHeight, kPitch);
   const auto landmarks = MakeGroundLandmarks({{-9.0, 9.0, -5.0, 13.0, kRichDensity}}, kJitter, 31);
   const SyntheticRun revisit = RenderRun(landmarks, CameraIntrinsics{}, poses, PaperNoise(), kFramePeriod, 32);
   SyntheticRun fresh = revisit;
-  std::set<int> seen_early;
-  for (int f = 0; f < kFrames / 2; ++f) seen_early.insert(revisit.true_ids[f].begin(), revisit.true_ids[f].end());
+  std::set<int> seen_at_start, seen_since;
+  for (int f = 0; f < kStart; ++f) seen_at_start.insert(revisit.true_ids[f].begin(), revisit.true_ids[f].end());
+  for (int f = kStart; f < kReturn; ++f) seen_since.insert(revisit.true_ids[f].begin(), revisit.true_ids[f].end());
   std::mt19937_64 rng(33);
   std::map<int, Descriptor> replacement;
-  for (int f = kFrames / 2; f < kFrames; ++f) {
+  int replaced = 0;
+  for (int f = kReturn; f < kFrames; ++f) {
     for (std::size_t i = 0; i < fresh.frames[f].features.size(); ++i) {
       const int id = fresh.true_ids[f][i];
-      if (seen_early.count(id) == 0) continue;
+      if (seen_at_start.count(id) == 0 || seen_since.count(id) != 0) continue;
       if (!replacement.count(id)) replacement[id] = slam_test::RandomDescriptor(rng);
       fresh.frames[f].features[i].descriptor = slam_test::FlipBits(replacement[id], 0.08, rng);
+      ++replaced;
     }
   }
+  ASSERT_GT(replaced, 1000);  // the start is really seen again
   const RunOutput a = RunSlam(revisit, SlamOptions{});
   const RunOutput b = RunSlam(fresh, SlamOptions{});
   ASSERT_EQ(CountOk(a), kFrames);

@@ -121,6 +121,10 @@ inline Eigen::Isometry3d CameraPose(const Eigen::Vector3d& position, double yaw,
 struct RenderNoise {
   double pixel_sigma = 0.0;              // [px] at level 0, × scale^octave at coarser levels
   double depth_sigma_coefficient = 0.0;  // σ_z = c·z² [m]
+  // > 0: depth noise instead as a virtual-disparity error of this many px (× scale^octave)
+  // for baseline·fx = disparity_bf, i.e. ORB-SLAM2's own nominal u_R model.
+  double disparity_sigma = 0.0;
+  double disparity_bf = 0.075 * 465.6;
   double descriptor_flip = 0.08;         // per-observation bit-flip probability
   double outlier_fraction = 0.0;         // features displaced by 4–10 px (wrong keypoints)
   int max_features = 1000;               // ORBextractor.nFeatures (TUM1.yaml)
@@ -168,6 +172,11 @@ inline RenderedFrame RenderFrame(const std::vector<Landmark>& landmarks, const C
     const double sigma = noise.pixel_sigma * noise.pyramid.Scale(f.octave);
     f.pixel = k.Project(p_c) + sigma * Eigen::Vector2d(unit(rng), unit(rng));
     f.depth = p_c.z() + noise.depth_sigma_coefficient * p_c.z() * p_c.z() * unit(rng);
+    if (noise.disparity_sigma > 0.0) {
+      const double disparity = noise.disparity_bf / p_c.z() +
+                               noise.disparity_sigma * noise.pyramid.Scale(f.octave) * unit(rng);
+      f.depth = disparity > 0.0 ? noise.disparity_bf / disparity : 0.0;
+    }
     f.descriptor = FlipBits(l.descriptor, noise.descriptor_flip, rng);
     if (uniform(rng) < noise.outlier_fraction) {
       const double angle = 2.0 * M_PI * uniform(rng);
