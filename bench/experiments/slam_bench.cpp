@@ -1,11 +1,17 @@
-// ProcessFrame cost on typical frames of a synthetic ground world: tracking only, and
-// tracking + keyframe insertion + local bundle adjustment on every frame.
+// ProcessFrame cost of the RGB-D SLAM on a synthetic ground world (~1000 features per frame
+// at the default density), split into tracking-only frames and keyframe frames (tracking +
+// keyframe insertion + point culling + local BA), and the average over the run.
 //
 //   build/release/bench/experiments/vantage_slam_bench --benchmark_format=json
+//
+// One benchmark iteration processes a whole sequence with a fresh estimator; the counters
+// are per frame, in thread CPU time (the machine may be shared). Budget: a 1500-frame closed-loop run at ≥ 5× real time at 15 Hz for
+// simulator + SLAM + planner together leaves the SLAM well under ~8 ms per frame.
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <ctime>
 #include <memory>
 #include <vector>
 
@@ -18,7 +24,7 @@ namespace {
 
 constexpr double kFramePeriod = 1.0 / 15.0;  // [s]
 constexpr double kSpeed = 1.0;               // [m/s]
-constexpr int kSequenceFrames = 120;         // frames rendered per density
+constexpr int kSequenceFrames = 150;         // frames rendered per density (10 s)
 constexpr double kHeight = 1.0;              // [m]
 constexpr double kPitch = 0.5;               // [rad]
 
@@ -27,12 +33,12 @@ const slam_test::SyntheticRun& Sequence(double density) {
   for (const auto& [d, run] : cache) {
     if (d == density) return *run;
   }
-  const auto landmarks = slam_test::MakeGroundLandmarks({{-2.0, 16.0, -9.0, 9.0, density}},
+  const auto landmarks = slam_test::MakeGroundLandmarks({{-2.0, 20.0, -9.0, 9.0, density}},
                                                         /*height_jitter=*/0.15, /*seed=*/1);
   slam_test::RenderNoise noise;
   noise.pixel_sigma = 0.5;
   noise.depth_sigma_coefficient = 1.425e-3;
-  noise.wrong_association_fraction = 0.02;
+  noise.outlier_fraction = 0.02;
   auto run = std::make_unique<slam_test::SyntheticRun>(slam_test::RenderRun(
       landmarks, CameraIntrinsics{},
       slam_test::ForwardDrive(kSequenceFrames, kSpeed * kFramePeriod, kHeight, kPitch), noise,
@@ -41,67 +47,60 @@ const slam_test::SyntheticRun& Sequence(double density) {
   return *cache.back().second;
 }
 
-// range(0): landmark density [1/m²]; range(1): 1 = keyframe + BA on every frame, 0 = never
-// (after the first), 2 = the default keyframe policy.
-// range(2): local BA window size (keyframes).
-void BM_ProcessFrame(benchmark::State& state) {
+// CPU time of this thread: the machine may be shared, and the SLAM runs on one thread.
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// range(0): landmark density [1/m²]; range(1): SlamOptions::ba_max_local_keyframes.
+void BM_SlamSequence(benchmark::State& state) {
   const slam_test::SyntheticRun& run = Sequence(static_cast<double>(state.range(0)));
   SlamOptions options;
-  options.ba_window_size = static_cast<int>(state.range(2));
+  options.ba_max_local_keyframes = static_cast<int>(state.range(1));
   options.initial_pose = run.true_poses.front();
-  if (state.range(1) == 0) {
-    options.keyframe_min_inliers = 0;
-    options.keyframe_tracked_ratio = 0.0;
-    options.keyframe_max_translation = 1e9;
-    options.keyframe_max_rotation = 1e9;
-    options.keyframe_max_interval = 1 << 30;
-  } else if (state.range(1) == 1) {
-    options.keyframe_max_interval = 1;
-    options.keyframe_min_interval = 1;
-  }
-  // Without keyframes the map is only the first frame's: restart before the camera leaves it.
-  constexpr std::size_t kTrackingOnlyFrames = 15;
-  const std::size_t sequence_end =
-      state.range(1) == 0 ? std::min(kTrackingOnlyFrames, run.frames.size()) : run.frames.size();
-  std::unique_ptr<RgbdSlam> slam;
-  std::size_t next = sequence_end;
-  double features = 0.0;
-  double keyframes = 0.0;
-  double frames = 0.0;
+  double tracking_s = 0.0, keyframe_s = 0.0;
+  double tracking_frames = 0.0, keyframe_frames = 0.0, features = 0.0;
   for (auto _ : state) {
-    if (next == sequence_end) {
-      state.PauseTiming();
-      slam = std::make_unique<RgbdSlam>(options, CameraIntrinsics{});
-      const bool initialised = slam->ProcessFrame(run.frames[0]).ok();
-      next = 1;
-      state.ResumeTiming();
-      if (!initialised) {
-        state.SkipWithError("initialisation failed");
-        break;
+    RgbdSlam slam(options, CameraIntrinsics{});
+    for (const Frame& frame : run.frames) {
+      const double start = ThreadCpuSeconds();
+      StatusOr<TrackResult> r = slam.ProcessFrame(frame);
+      const double seconds = ThreadCpuSeconds() - start;
+      if (!r.ok() || r->status != TrackStatus::kOk) {
+        state.SkipWithError("tracking failed");
+        return;
       }
+      features += r->num_features;
+      if (r->is_keyframe) {
+        keyframe_s += seconds;
+        keyframe_frames += 1.0;
+      } else {
+        tracking_s += seconds;
+        tracking_frames += 1.0;
+      }
+      benchmark::DoNotOptimize(r->pose);
     }
-    StatusOr<TrackResult> r = slam->ProcessFrame(run.frames[next++]);
-    if (!r.ok() || r->status != TrackStatus::kOk) {
-      state.SkipWithError("tracking failed");
-      break;
-    }
-    features += r->num_features;
-    keyframes += r->is_keyframe;
-    frames += 1.0;
-    benchmark::DoNotOptimize(r->pose);
   }
-  state.counters["features"] = benchmark::Counter(features / std::max(frames, 1.0));
-  state.counters["keyframe_share"] = benchmark::Counter(keyframes / std::max(frames, 1.0));
+  const double frames = tracking_frames + keyframe_frames;
+  state.counters["features"] = features / std::max(frames, 1.0);
+  state.counters["keyframe_share"] = keyframe_frames / std::max(frames, 1.0);
+  state.counters["tracking_ms"] = 1e3 * tracking_s / std::max(tracking_frames, 1.0);
+  state.counters["keyframe_ms"] = 1e3 * keyframe_s / std::max(keyframe_frames, 1.0);
+  state.counters["average_ms"] = 1e3 * (tracking_s + keyframe_s) / std::max(frames, 1.0);
 }
-BENCHMARK(BM_ProcessFrame)
-    ->ArgsProduct({{10, 20, 40}, {0, 1, 2}, {SlamOptions{}.ba_window_size}})
-    ->ArgNames({"density", "keyframes", "window"})
-    ->Unit(benchmark::kMillisecond);
-// The window-size trade-off on the typical (~800 features) frame.
-BENCHMARK(BM_ProcessFrame)
-    ->ArgsProduct({{20}, {1, 2}, {3, 7}})
-    ->ArgNames({"density", "keyframes", "window"})
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SlamSequence)
+    ->ArgsProduct({{15, 30, 60}, {SlamOptions{}.ba_max_local_keyframes}})
+    ->ArgNames({"density", "ba_kf"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+// The local-BA size trade-off on the typical (~1000 features) frame.
+BENCHMARK(BM_SlamSequence)
+    ->ArgsProduct({{30}, {3, 5, 20}})
+    ->ArgNames({"density", "ba_kf"})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace vantage

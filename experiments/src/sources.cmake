@@ -13,6 +13,7 @@ target_sources(vantage_experiments PRIVATE
 target_sources(vantage_experiments PRIVATE
   src/slam/local_bundle_adjustment.cpp
   src/slam/local_mapping.cpp
+  src/slam/new_map_points.cpp
   src/slam/rgbd_slam.cpp
   src/slam/slam_map.cpp
   src/slam/slam_options.cpp

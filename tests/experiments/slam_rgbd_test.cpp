@@ -288,7 +288,9 @@ TEST(RgbdSlam, BundleAdjustmentImprovesTheMap) {
   int counted = 0;
   for (const MapPoint& p : slam.map_points()) {
     if (p.num_observations < 3) continue;  // only points BA could refine
-    const auto& [position, landmark] = born.at(p.id);
+    const auto it = born.find(p.id);
+    if (it == born.end()) continue;  // triangulated between keyframes, not unprojected
+    const auto& [position, landmark] = it->second;
     born_error += (position - landmarks[landmark].position).squaredNorm();
     final_error += (p.position - landmarks[landmark].position).squaredNorm();
     ++counted;

@@ -33,6 +33,13 @@ int InitialKeyFrame(const SlamContext& ctx, SlamMap* map, TrackedFrame* cur);
 int MapPointCulling(const SlamContext& ctx, SlamMap* map, int current_keyframe,
                     std::vector<MapPointId>* recent);
 
+// LocalMapping::CreateNewMapPoints for the keypoints with depth of the new keyframe that
+// have no point: matched (projection search at their depth, TH_LOW, epipolar check) with
+// unmatched keypoints of its best covisible keyframes, triangulated or unprojected, checked
+// as ORB-SLAM2 does. New points are appended to *recent. Returns the number created.
+int CreateNewMapPoints(const SlamContext& ctx, SlamMap* map, int keyframe,
+                       std::vector<MapPointId>* recent);
+
 // Optimizer::LocalBundleAdjustment around `keyframe`. Returns the number of reported moves.
 int LocalBundleAdjustment(const SlamContext& ctx, SlamMap* map, int keyframe);
 

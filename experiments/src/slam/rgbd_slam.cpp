@@ -206,10 +206,14 @@ int RgbdSlam::Impl::TrackLocalMap(TrackedFrame* cur, TrackResult* result) {
   return inliers;
 }
 
-// LocalMapping::Run for the new keyframe, synchronously: MapPointCulling, then local BA
-// (CreateNewMapPoints, SearchInNeighbors and KeyFrameCulling are not modelled).
+// LocalMapping::Run for the new keyframe, synchronously: MapPointCulling,
+// CreateNewMapPoints, then local BA (SearchInNeighbors and KeyFrameCulling are not
+// modelled; the connections are refreshed as SearchInNeighbors' UpdateConnections would).
 void RgbdSlam::Impl::RunLocalMapping(int keyframe, TrackResult* result) {
   int removed = slam_internal::MapPointCulling(ctx, &map, keyframe, &recent_points);
+  const int created = slam_internal::CreateNewMapPoints(ctx, &map, keyframe, &recent_points);
+  result->num_new_points += created;
+  if (created > 0) map.UpdateConnections(keyframe);
   // Local BA only once the map has more than 2 keyframes.
   if (map.keyframes().size() > 2) {
     const std::size_t updates_before = map.updates().size();
