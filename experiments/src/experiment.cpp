@@ -82,7 +82,6 @@ struct Settings {
   AlignmentType alignment = AlignmentType::kSe3;
   sim::SimulatorOptions sim;
   SlamOptions slam;
-  bool gimbal_motion_prior = false;  // slam.gimbal_motion_prior: the encoder motion prior
   InformationMapOptions map;
   std::string planner;
   PlannerParams planner_params;
@@ -200,13 +199,15 @@ StatusOr<Settings> ReadSettings(const Config& c, std::uint64_t seed) {
   s.sim.gimbal.yaw.max_accel = s.sim.gimbal.pitch.max_accel = r.Real("gimbal.max_accel", 0.01, 1000.0);
   s.sim.initial_pitch = r.Real("gimbal.initial_pitch_deg", -30.0, 80.0) * kDegToRad;
   s.sim.encoder_bits = r.Int("gimbal.encoder_bits", 0, 32);
-  s.gimbal_motion_prior = r.Bool("slam.gimbal_motion_prior");
 
   s.slam.min_inliers = r.Int("slam.min_inliers", 3, 10000);
-  s.slam.ba_window_size = r.Int("slam.ba_window_size", 2, 100);
-  // The estimator's own noise model (what it assumes), separate from the simulated sensor's.
-  s.slam.pixel_sigma = r.Real("slam.pixel_sigma", 1e-6, 100.0);
-  s.slam.depth_sigma_coefficient = r.Real("slam.depth_sigma_coefficient", 1e-9, 1.0);
+  s.slam.ba_max_local_keyframes = r.Int("slam.ba_max_local_keyframes", 1, 1000);
+  s.slam.keyframe_min_interval = r.Int("slam.keyframe_min_interval", 0, 1000);
+  s.slam.keyframe_max_interval = r.Int("slam.keyframe_max_interval", 1, 100000);
+  // The estimator's own nominal sensor model (ORB-SLAM2's), never the simulated sensor's noise.
+  s.slam.virtual_baseline = r.Real("slam.virtual_baseline", 1e-3, 10.0);
+  // The gimbal-encoder motion prior is not part of ORB-SLAM2: off unless asked for.
+  s.slam.use_gimbal_prior = r.Bool("slam.use_gimbal_prior");
 
   s.map.resolution = r.Real("map.resolution", 0.01, 100.0);
   const std::string criterion = r.Choice("map.criterion", {"trace", "logdet", "mineig"});
@@ -291,8 +292,7 @@ StatusOr<LoopResult> RunLoop(const Settings& s, const ClosedLoopObserver& observ
     return sim::Gimbal::CameraPose(Eigen::Isometry3d::Identity(), mount, yaw, pitch);
   };
   SlamOptions slam_options = s.slam;
-  // ORB-SLAM2 knows nothing of the gimbal: its encoder prior is opt-in.
-  if (s.gimbal_motion_prior) slam_options.base_from_camera = base_from_camera;
+  slam_options.base_from_camera = base_from_camera;  // used only with slam.use_gimbal_prior
   bool slam_initialised = false;
   std::optional<RgbdSlam> slam;
 
@@ -435,7 +435,7 @@ double Mean(const std::vector<double>& v) {
 StatusOr<SensingSettings> ReadSensingSettings(const Config& config, std::uint64_t seed) {
   StatusOr<Settings> s = ReadSettings(config, seed);
   if (!s.ok()) return s.status();
-  return SensingSettings{s->sim, s->slam, s->gimbal_motion_prior};
+  return SensingSettings{s->sim, s->slam};
 }
 
 Status ValidateExperimentConfig(const Config& config) {

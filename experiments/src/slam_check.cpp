@@ -74,12 +74,10 @@ StatusOr<SlamCheckResult> RunCase(const std::string& name, const CaseSpec& spec,
   StatusOr<sim::Simulator> simulator = sim::Simulator::Create(&*world, *path, so);
   if (!simulator.ok()) return simulator.status();
   SlamOptions slam_options = settings.slam;
-  if (settings.gimbal_motion_prior) {
-    const Eigen::Isometry3d mount = simulator->gimbal().MountPose();
-    slam_options.base_from_camera = [mount](double yaw, double p) {
-      return sim::Gimbal::CameraPose(Eigen::Isometry3d::Identity(), mount, yaw, p);
-    };
-  }
+  const Eigen::Isometry3d mount = simulator->gimbal().MountPose();
+  slam_options.base_from_camera = [mount](double yaw, double p) {  // slam.use_gimbal_prior only
+    return sim::Gimbal::CameraPose(Eigen::Isometry3d::Identity(), mount, yaw, p);
+  };
 
   SlamCheckResult r;
   r.name = name;

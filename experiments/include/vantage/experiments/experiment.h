@@ -39,8 +39,7 @@ Status ValidateExperimentConfig(const Config& config);
 // (`vantage slam-check`).
 struct SensingSettings {
   sim::SimulatorOptions simulator;
-  SlamOptions slam;
-  bool gimbal_motion_prior = false;  // slam.gimbal_motion_prior
+  SlamOptions slam;  // base_from_camera unset (the caller knows the gimbal)
 };
 StatusOr<SensingSettings> ReadSensingSettings(const Config& config, std::uint64_t seed);
 
