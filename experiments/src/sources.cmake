@@ -4,6 +4,7 @@ target_sources(vantage_experiments PRIVATE src/planner_factory.cpp)
 target_sources(vantage_experiments PRIVATE
   src/sim/gimbal.cpp
   src/sim/observer.cpp
+  src/sim/raycast.cpp
   src/sim/robot.cpp
   src/sim/simulator.cpp
   src/sim/terrain.cpp
