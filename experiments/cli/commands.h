@@ -23,5 +23,6 @@ void RegisterPlanCommand(CLI::App& app, ExitCode& exit_code);
 void RegisterRegressionEvalCommand(CLI::App& app, ExitCode& exit_code);
 void RegisterMapEvalCommand(CLI::App& app, ExitCode& exit_code);
 void RegisterExportCommand(CLI::App& app, ExitCode& exit_code);
+void RegisterWorldStatsCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace vantage::cli

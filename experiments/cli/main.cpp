@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   vantage::cli::RegisterRegressionEvalCommand(app, exit_code);
   vantage::cli::RegisterMapEvalCommand(app, exit_code);
   vantage::cli::RegisterExportCommand(app, exit_code);
+  vantage::cli::RegisterWorldStatsCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -13,3 +13,4 @@ target_sources(vantage_experiments PRIVATE
   src/sim/world_config.cpp)
 target_sources(vantage_experiments PRIVATE src/slam/rgbd_slam.cpp src/slam/slam_options.cpp)
 target_sources(vantage_experiments PRIVATE src/regression_eval.cpp src/map_eval.cpp src/export.cpp)
+target_sources(vantage_experiments PRIVATE src/world_stats.cpp)
