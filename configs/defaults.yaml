@@ -87,7 +87,7 @@ mst:
   num_samples: 500            # random landing points per cycle (Sec. V-C)
   max_distance: 5.0           # sampling radius [m] (Sec. V-C)
 
-regression:                   # `vantage regression-eval` (Fig. 9; docs/evaluations.md)
+regression:                   # `vantage regression-eval` (Fig. 8; docs/evaluations.md)
   distances: [10, 30, 50, 70, 90]   # locations E1..E5: distance travelled along the path [m]
   degrees: [2, 4, 6, 8]       # polynomial degrees n to fit
   intervals_deg: [11.46, 20, 30]    # sample intervals Δθ [deg] (11.46° = 0.2 rad, the paper's)

@@ -202,7 +202,7 @@ def fig_mapping_ape(d, out: Path):
 
 
 # ---------------------------------------------------------------------------------------------
-# Fig. 8/9: regression accuracy (vantage regression-eval → regression.csv, regression_curves.csv)
+# Fig. 8: regression accuracy (vantage regression-eval → regression.csv, regression_curves.csv)
 # ---------------------------------------------------------------------------------------------
 def fig_regression_curves(d, out: Path):
     csv = Path(d) / "regression_curves.csv"
@@ -230,7 +230,7 @@ def fig_regression_curves(d, out: Path):
 def fig_regression_error(d, out: Path):
     csv = Path(d) / "regression.csv"
     if not csv.is_file():
-        skip("Fig. 9 (θ_err per location and degree)", csv)
+        skip("Fig. 8 (θ_err per location and degree)", csv)
         return None
     df = pd.read_csv(csv)
     pivot = df.groupby(["location", "degree"]).theta_err.max().unstack("degree")
@@ -244,7 +244,7 @@ def fig_regression_error(d, out: Path):
     rmse.plot(ax=axes[1], marker="o")
     axes[1].set_ylabel("gain RMSE (mean over locations)")
     axes[1].set_title("Fit error vs polynomial degree")
-    return savefig(fig, out, "fig9_regression_error.png")
+    return savefig(fig, out, "fig8_regression_error.png")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -281,7 +281,7 @@ def fig_sim1_ape_vs_offset(d, out: Path):
     return savefig(fig, out, "fig10_sim1_ape_vs_offset.png")
 
 
-def fig_trajectories(d, out: Path, name="fig10_trajectories.png", title="trajectories"):
+def fig_trajectories(d, out: Path, name="fig9_trajectories.png", title="trajectories"):
     runs = load_runs(d)
     if runs.empty:
         skip(f"{title} (estimated vs ground truth)", Path(d) / "runs")

@@ -24,7 +24,7 @@ PAPER_TABLE2 = {"pas": (0.783, 0.954), "usv": (1.036, 1.234), "mst": (0.343, 0.4
                 "rsdt": (0.194, 0.219), "iglov": (0.139, 0.167)}
 PAPER_THETA_ERR_MAX = 0.133  # [rad]
 PAPER_DEGREE = 6  # Table I: n
-PAPER_INTERVAL_DEG = 11.46  # the 0.2 rad sample interval of Fig. 9
+PAPER_INTERVAL_DEG = 11.46  # the 0.2 rad sample interval of Fig. 8
 PAPER_IGLOV_YAW_BOUND = 0.5  # [rad] "yaw angles were smaller than 0.5 rad" (Sim1, Δ = -0.6)
 PAPER_DEGENERATE_YAW = 3.0   # [rad] USV/MST "reach a high value about 3.0 rad"
 WILSON_Z = 1.96
@@ -241,7 +241,7 @@ def section_mapping(rep, root):
 
 def section_regression(rep, root):
     csv = root / "regression" / "regression.csv"
-    rep.add("## Regression accuracy (Fig. 8/9)", "")
+    rep.add("## Regression accuracy (Fig. 8)", "")
     if not csv.is_file():
         rep.add("No `regression/regression.csv` (`vantage regression-eval`); θ_err not evaluated.", "")
         return
@@ -257,7 +257,7 @@ def section_regression(rep, root):
     if sel.empty:
         sel, label = df, "all degrees and intervals (the paper's setting was not run)"
     mx = float(sel.theta_err.max())
-    rep.claim(f"Fig. 9: θ_err ≤ {PAPER_THETA_ERR_MAX} rad ({label})",
+    rep.claim(f"Fig. 8: θ_err ≤ {PAPER_THETA_ERR_MAX} rad ({label})",
               f"max θ_err {mx:.4f} rad over {len(sel)} locations",
               "**supported**" if mx <= PAPER_THETA_ERR_MAX else "**not supported**")
 

@@ -14,8 +14,9 @@ cp "$src/REPORT.md" "$dst/REPORT.md"
 for t in sim2_table2.md sim1_by_offset.md ablation_ablation.md; do
   [ -f "$src/tables/$t" ] && cp "$src/tables/$t" "$dst/tables/"
 done
-for f in fig6_map_layers fig7_mapping_ape fig9_regression_error fig10_sim1_ape_vs_offset \
-         fig10_sim1_trajectories fig11_gimbal_yaw fig12_planning_time ablation_solver_degree; do
+for f in fig6_map_layers fig7_mapping_ape fig8_regression_error fig10_sim1_ape_vs_offset \
+         fig9_sim1_trajectories fig11_gimbal_yaw fig12_planning_time ablation_solver_degree \
+         worlds_sim1_topview worlds_sim2_topview; do
   [ -f "$src/figures/$f.png" ] && cp "$src/figures/$f.png" "$dst/figures/"
 done
 # The README shows REPORT.md's Table II section and run time between these markers.

@@ -48,7 +48,7 @@ has() { "$vantage" --help 2>&1 | grep -q "$1"; }
 step "Sim2, all planners, $sim2_seeds seeds (Table II)"
 "$vantage" run sim2 --seeds "$sim2_seeds" "${sets[@]}" --jobs "$jobs" --out "$out/sim2" >"$out/logs/sim2.log"
 
-step "Sim1 offset sweep, $sim1_seeds seeds (Fig. 10, 11)"
+step "Sim1 offset sweep, $sim1_seeds seeds (Figs. 9b, 10, 11)"
 sed "s/^seeds: .*/seeds: $sim1_seeds/" configs/sweeps/sim1_offsets.yaml >"$out/sweeps/sim1_offsets.yaml"
 "$vantage" sweep "$out/sweeps/sim1_offsets.yaml" "${sets[@]}" --jobs "$jobs" --out "$out/sim1" >"$out/logs/sim1.log"
 

@@ -1,4 +1,4 @@
-// vantage regression-eval — the paper's Fig. 9 study (docs/evaluations.md).
+// vantage regression-eval — the paper's Fig. 8 study (docs/evaluations.md).
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -18,7 +18,7 @@ void RegisterRegressionEvalCommand(CLI::App& app, ExitCode& exit_code) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "regression-eval", "Gain polynomial vs dense gain at locations E1..E5 of a run (Fig. 9)");
+      "regression-eval", "Gain polynomial vs dense gain at locations E1..E5 of a run (Fig. 8)");
   cmd->add_option("config", args->config, "config file or embedded name (default: sim2)");
   cmd->add_option("--out", args->out, "output folder (regression.csv, regression_curves.csv)");
   cmd->add_option("--seed", args->seed, "seed of the run");

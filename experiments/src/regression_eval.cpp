@@ -324,7 +324,7 @@ std::string RegressionSummaryTable(const std::vector<RegressionRow>& rows) {
     w = std::max(w, r.theta_err);
   }
   std::ostringstream os;
-  os << "max θ_err [rad] over locations (paper, Fig. 9: ≤ 0.133 at n = 6, Δθ = 0.2 rad)\n";
+  os << "max θ_err [rad] over locations (paper, Fig. 8: ≤ 0.133 at n = 6, Δθ = 0.2 rad)\n";
   os << "| degree |";
   for (double iv : intervals) {
     char cell[64];

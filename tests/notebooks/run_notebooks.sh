@@ -39,16 +39,16 @@ YAML
 mkdir -p "$res/bench"
 cp "$src/tests/notebooks/data/vantage_planning_bench.json" "$res/bench/"
 
-expected=(fig6_map_layers fig7_mapping_ape fig10_sim1_ape_vs_offset fig10_sim1_trajectories
-          fig11_gimbal_yaw fig11_sim2_gimbal_yaw fig11_sim2_trajectories fig12_planning_time ablation_solver_degree)
+expected=(fig6_map_layers fig7_mapping_ape fig10_sim1_ape_vs_offset fig9_sim1_trajectories
+          fig11_gimbal_yaw fig11_sim2_gimbal_yaw fig13_sim2_trajectories fig12_planning_time ablation_solver_degree)
 absent=()
 # Figures of the evaluation commands, when this binary has them.
 if "$vantage" --help 2>&1 | grep -q "regression-eval"; then
   "$vantage" regression-eval sim2 --set "regression.distances=[1,2]" --set experiment.max_time=3 \
     --out "$res/regression" >"$work/regression.log"
-  expected+=(fig8_regression_curves fig9_regression_error)
+  expected+=(fig8_regression_curves fig8_regression_error)
 else
-  absent+=(fig8_regression_curves fig9_regression_error)
+  absent+=(fig8_regression_curves fig8_regression_error)
 fi
 if "$vantage" --help 2>&1 | grep -q "map-eval"; then
   "$vantage" map-eval --seeds 1 "${quick[@]}" --out "$res/mapping_layers" >"$work/map_eval.log"

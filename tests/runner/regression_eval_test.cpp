@@ -1,4 +1,4 @@
-// regression-eval (Fig. 9): the evaluation on a hand-built map with a known gain curve, the
+// regression-eval (Fig. 8): the evaluation on a hand-built map with a known gain curve, the
 // CSV layout, config errors, and the closed-loop driver on a short run.
 #include "vantage/experiments/regression_eval.h"
 

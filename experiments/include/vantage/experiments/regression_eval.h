@@ -1,5 +1,5 @@
 #pragma once
-// Regression-accuracy evaluation (paper Sec. V-B, Fig. 9): how well the degree-n polynomial of
+// Regression-accuracy evaluation (paper Sec. V-B, Fig. 8): how well the degree-n polynomial of
 // Eq. 13, fitted to the gains of the samples at interval Δθ, reproduces the gain along a sample
 // circle, on the map the SLAM has built at representative locations E1..E5 of a run.
 //
