@@ -432,3 +432,113 @@ def fig_ablation(d, out: Path):
         fig.colorbar(im, ax=ax, shrink=0.8)
     fig.suptitle("IGLOV ablation: solver × polynomial degree")
     return savefig(fig, out, "ablation_solver_degree.png")
+
+
+# ---------------------------------------------------------------------------------------------
+# Worlds (Figs. 9a and 13a): top view of a world file beside the water share of the fixed
+# forward (PAS) camera along the path (vantage world-stats WORLD --offset D --csv FILE)
+# ---------------------------------------------------------------------------------------------
+SURFACE_COLORS = {"grass": "#9ccc65", "textureless": "#d7ccc8", "water": "#4fa3e0"}
+
+
+def configs_dir(default: str = "../configs") -> Path:
+    """The configs folder (world files): $VANTAGE_CONFIGS or ``default``."""
+    return Path(os.environ.get("VANTAGE_CONFIGS", default))
+
+
+def world_stats_csv(d, world: str, offset: float = 0.0) -> Path:
+    """Where scripts/reproduce_paper.sh and the tests put world-stats CSVs:
+    ``<d>/<world>_offset_<+0.6>.csv`` (offset with sign and one decimal)."""
+    return Path(d) / f"{world}_offset_{offset:+.1f}.csv"
+
+
+def _region_patch(region, **kw):
+    from matplotlib.patches import Circle, Polygon
+    if "disc" in region:
+        return Circle(region["disc"]["center"], region["disc"]["radius"], **kw)
+    return Polygon(np.asarray(region["polygon"], float), closed=True, **kw)
+
+
+def fig_world(world_yaml, stats_dir, out: Path, name: str, title: str | None = None):
+    """Top view (background, regions by priority, objects, baseline and the camera path of each
+    offset found in ``stats_dir``) beside the water share per frame vs distance travelled.
+    Offsets: the world's ``trajectory.offsets`` (else 0) whose CSV exists."""
+    import yaml
+    from matplotlib.patches import Circle, Polygon, Rectangle
+
+    world_yaml = Path(world_yaml)
+    if not world_yaml.is_file():
+        skip(f"world top view {name}", world_yaml)
+        return None
+    with open(world_yaml) as fh:
+        cfg = yaml.safe_load(fh)
+    w, tr = cfg["world"], cfg.get("trajectory", {})
+    offsets = tr.get("offsets") or [0.0]
+    stats = {o: world_stats_csv(stats_dir, w["name"], o) for o in offsets}
+    stats = {o: pd.read_csv(p) for o, p in stats.items() if p.is_file()}
+    if not stats:
+        skip(f"world top view {name}", world_stats_csv(stats_dir, w["name"], offsets[0]))
+        return None
+
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(13, 4.8), gridspec_kw={"width_ratios": [1.25, 1]})
+    lo, hi = np.asarray(w["bounds"]["min"], float), np.asarray(w["bounds"]["max"], float)
+    ax.add_patch(Rectangle(lo, *(hi - lo), color=SURFACE_COLORS[w.get("background", "grass")],
+                           zorder=0))
+    regions = sorted(enumerate(w.get("regions", [])), key=lambda ir: (ir[1].get("priority", 0), ir[0]))
+    for _, r in regions:
+        ax.add_patch(_region_patch(r, color=SURFACE_COLORS[r["surface"]], zorder=1))
+    for o in w.get("objects", []):
+        x, y = o["position"]
+        if o.get("type", "tree") == "tree":
+            ax.add_patch(Circle((x, y), o.get("crown_radius", 1.8), color="#2e7d32", alpha=0.8,
+                                zorder=3))
+            ax.add_patch(Circle((x, y), o.get("trunk_radius", 0.25), color="#5d4037", zorder=4))
+        else:
+            sx, sy, _ = o.get("size", [1.0, 0.3, 2.0])
+            c, s = math.cos(o.get("yaw", 0.0)), math.sin(o.get("yaw", 0.0))
+            corners = np.array([[-sx, -sy], [sx, -sy], [sx, sy], [-sx, sy]]) / 2
+            corners = corners @ np.array([[c, s], [-s, c]]) + (x, y)
+            ax.add_patch(Polygon(corners, color="#616161", zorder=4))
+    base = np.asarray(tr.get("waypoints", []), float)
+    if len(base):
+        if tr.get("closed", False):
+            base = np.vstack([base, base[:1]])
+        ax.plot(base[:, 0], base[:, 1], "r-", lw=1.2, zorder=5, label="baseline")
+        ax.plot(*base[0], "*", color="orange", ms=12, zorder=6, label="start")
+    # Offsets from the most positive (dark) to the most negative (bright): distinct on grass.
+    cmap = plt.get_cmap("plasma")
+    order = sorted(stats, reverse=True)
+    color = {o: ("k" if len(stats) == 1 else cmap(0.85 * i / (len(order) - 1)))
+             for i, o in enumerate(order)}
+    for o, df in sorted(stats.items(), reverse=True):
+        label = f"Δ = {o:+.1f} m" if len(stats) > 1 else "camera path"
+        ax.plot(df["x"], df["y"], ":", color=color[o], lw=1.0, zorder=5, label=label)
+        if len(stats) > 1:
+            ax2.plot(df["arc_length"], 100 * df["water"], "-", color=color[o], lw=1.0,
+                     label=f"{label}: mean {100 * df['water'].mean():.1f} %")
+            continue
+        # One path: every class that occurs, water in its own colour.
+        for cls, c in [("water", SURFACE_COLORS["water"]), ("grass", "#558b2f"),
+                       ("textureless", "#8d6e63"), ("object", "#2e7d32"),
+                       ("out_of_range", "#9e9e9e")]:
+            if cls in df and df[cls].max() > 0:
+                ax2.plot(df["arc_length"], 100 * df[cls], "-", color=c,
+                         lw=1.6 if cls == "water" else 0.9,
+                         label=f"{cls}: mean {100 * df[cls].mean():.1f} %")
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.legend(fontsize=7, loc="upper right")
+    ax.set_title(f"{w['name']}: top view (blue water, green grass, grey-brown textureless)",
+                 fontsize=9)
+    ax2.axhline(50, color="k", ls="--", lw=0.8)
+    ax2.set_ylim(0, 100)
+    ax2.set_xlabel("distance travelled [m]")
+    ax2.set_ylabel(("water " if len(stats) > 1 else "") + "share of the image [%]")
+    ax2.set_title("fixed forward camera (PAS), vantage world-stats", fontsize=9)
+    ax2.legend(fontsize=7, loc="upper right")
+    if title:
+        fig.suptitle(title)
+    return savefig(fig, out, name)

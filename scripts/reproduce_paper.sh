@@ -65,10 +65,20 @@ sed "s/^seeds: .*/seeds: $ablation_seeds/" configs/sweeps/solver_degree.yaml >"$
 "$vantage" sweep "$out/sweeps/solver_degree.yaml" "${sets[@]}" --jobs "$jobs" --out "$out/ablation" >"$out/logs/ablation.log"
 
 if has regression-eval; then
-  step "regression accuracy (Fig. 8/9)"
+  step "regression accuracy (Fig. 8)"
   "$vantage" regression-eval --out "$out/regression" >"$out/logs/regression.log"
 else
-  step "regression-eval not available in this vantage: Fig. 8/9 skipped"
+  step "regression-eval not available in this vantage: Fig. 8 skipped"
+fi
+
+if has world-stats; then
+  step "world surface shares of the fixed forward camera (Figs. 9a, 13a top views)"
+  mkdir -p "$out/worlds"
+  for spec in "sim1 0.6" "sim1 0.3" "sim1 0.0" "sim1 -0.3" "sim1 -0.6" "sim2 0.0" "mapping_eval 0.0"; do
+    set -- $spec
+    csv=$(printf "%s/worlds/%s_offset_%+.1f.csv" "$out" "$1" "$2")
+    "$vantage" world-stats "$1" --offset "$2" --csv "$csv" >"${csv%.csv}.txt" 2>>"$out/logs/worlds.log"
+  done
 fi
 
 step "information map layers (Fig. 6)"

@@ -58,8 +58,21 @@ else
   absent+=(fig7_landing_points)
 fi
 
+# Surface shares of the fixed forward camera for the world top views (coarse stride: fast).
+if "$vantage" --help 2>&1 | grep -q "world-stats"; then
+  mkdir -p "$res/worlds"
+  for spec in "sim1 0.6" "sim1 -0.6" "sim2 0.0" "mapping_eval 0.0"; do
+    set -- $spec
+    "$vantage" world-stats "$1" --offset "$2" --stride 32 \
+      --csv "$(printf "%s/worlds/%s_offset_%+.1f.csv" "$res" "$1" "$2")" >>"$work/worlds.log"
+  done
+  expected+=(worlds_sim1_topview worlds_sim2_topview worlds_mapping_eval_topview)
+else
+  absent+=(worlds_sim1_topview worlds_sim2_topview worlds_mapping_eval_topview)
+fi
+
 cp "$src"/notebooks/*.ipynb "$src"/notebooks/vantage_results.py "$work/"
-( cd "$work" && PYDEVD_DISABLE_FILE_VALIDATION=1 VANTAGE_RESULTS="$res" VANTAGE_FIGURES="$fig" \
+( cd "$work" && PYDEVD_DISABLE_FILE_VALIDATION=1 VANTAGE_RESULTS="$res" VANTAGE_FIGURES="$fig" VANTAGE_CONFIGS="$src/configs" \
     jupyter nbconvert --to notebook --execute --ExecutePreprocessor.kernel_name=python3 \
     --ExecutePreprocessor.timeout=300 --output-dir "$work/executed" ./*.ipynb )
 
