@@ -1,7 +1,7 @@
 #pragma once
 // Deterministic synthetic SLAM point sets for demos and benchmarks.
 //
-// The scene follows the paper's Simulation 1 (Fig. 8a): a feature-rich grass plane with
+// The scene follows the paper's Simulation 1 (Fig. 9a): a feature-rich grass plane with
 // textureless "pools" where SLAM finds hardly any features, plus optional object clusters
 // (bushes, trees) standing on the plane:
 //  * ground points: uniform over the rectangle [−size_x/2, size_x/2] × [−size_y/2, size_y/2] at
