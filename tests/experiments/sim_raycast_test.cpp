@@ -47,6 +47,13 @@ TEST(RayCast, FlatGroundIsTheRayPlaneDistance) {
   EXPECT_FALSE(CastRay(w, origin, Eigen::Vector3d(std::cos(0.1), 0, -std::sin(0.1)), 9.9));
   EXPECT_FALSE(CastRay(w, origin, Eigen::Vector3d(0.6, 0.0, 0.8), 100.0));
   EXPECT_FALSE(CastRay(w, origin, Eigen::Vector3d::UnitX(), 100.0));
+  // An origin under the ground is on the surface at once, whatever the direction.
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(0, 0, 1),
+                                   Eigen::Vector3d(1, 0, 0)}) {
+    std::optional<RayHit> under = CastRay(w, {0, 0, -0.5}, d, 100.0);
+    ASSERT_TRUE(under.has_value());
+    EXPECT_DOUBLE_EQ(under->distance, 0.0);
+  }
 }
 
 TEST(RayCast, TreeTrunkAndCrownAtTheirAnalyticDistances) {

@@ -149,8 +149,9 @@ std::optional<RayHit> RayCaster::Cast(const Eigen::Vector3d& o, const Eigen::Vec
   bool feasible = true;
   if (d.z() < 0.0) {
     t0 = std::max(0.0, (h.MaxHeight() - o.z()) / d.z());
-    // Below MinHeight the ray is surely under the ground: the crossing is before that.
-    t1 = std::min(t1, (h.MinHeight() - o.z()) / d.z() + options_.tolerance);
+    // Below MinHeight the ray is surely under the ground: the crossing is before that (an
+    // origin already below MinHeight gives t1 = 0, and the march reports a hit at t = 0).
+    t1 = std::min(t1, std::max(0.0, (h.MinHeight() - o.z()) / d.z() + options_.tolerance));
   } else if (d.z() > 0.0) {
     t1 = std::min(t1, (h.MaxHeight() - o.z()) / d.z());
   } else if (o.z() > h.MaxHeight()) {
