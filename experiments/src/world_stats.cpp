@@ -157,7 +157,7 @@ WorldStatsSummary SummarizeWorldStats(const std::vector<WorldStatsFrame>& frames
 StatusOr<WorldStats> ComputeWorldStats(const sim::WorldConfig& config,
                                        const WorldStatsOptions& options) {
   std::string why;
-  if (!options.IsValid(&why)) return Status::InvalidArgument("world-stats: " + why);
+  if (!options.IsValid(&why)) return Status::InvalidArgument(why);
   // The camera poses do not depend on the landmarks, so the world is built without them (the
   // surfaces, terrain and objects are the same).
   sim::WorldOptions wo = config.world;
@@ -170,6 +170,14 @@ StatusOr<WorldStats> ComputeWorldStats(const sim::WorldConfig& config,
   if (!path.ok())
     return Status::InvalidArgument(config.source + ": offset " + Fixed(options.offset, 3) +
                                    " m: " + path.status().message());
+  // Polyline::Offset does not detect folding (an offset beyond a corner's radius of curvature):
+  // every vertex of a proper offset path is at least |offset| from the baseline.
+  for (const Eigen::Vector2d& v : path->vertices()) {
+    if (config.baseline.DistanceTo(v) < std::abs(options.offset) - 1e-6)
+      return Status::InvalidArgument(
+          config.source + ": offset " + Fixed(options.offset, 3) +
+          " m folds the trajectory (a corner's radius is smaller than the offset)");
+  }
 
   sim::SimulatorOptions so;
   so.seed = options.seed;

@@ -25,7 +25,7 @@ set_tests_properties(world_stats_cli_json PROPERTIES
 add_test(NAME world_stats_cli_bad_offset
          COMMAND vantage world-stats sim1 --offset 9)
 set_tests_properties(world_stats_cli_bad_offset PROPERTIES
-  PASS_REGULAR_EXPRESSION "vantage world-stats: error: world-stats: offset must be finite and within \\[-5, 5\\] m \\(got 9\\.000\\)")
+  PASS_REGULAR_EXPRESSION "vantage world-stats: error: offset must be finite and within \\[-5, 5\\] m \\(got 9\\.000\\)")
 add_test(NAME world_stats_cli_bad_world_file
          COMMAND vantage world-stats ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_world.yaml)
 set_tests_properties(world_stats_cli_bad_world_file PROPERTIES

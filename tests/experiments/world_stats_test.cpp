@@ -159,6 +159,15 @@ TEST(WorldStats, BadOptionsAreClearErrors) {
   o.offset = 0.0;
   o.stride = 0;
   EXPECT_FALSE(ComputeWorldStats(c, o).ok());
+  // Sim1's corners have a 2.5 m radius: an inward offset of 3 m folds the loop.
+  o.stride = 8;
+  o.offset = -3.0;
+  s = ComputeWorldStats(c, o);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.status().message().find("offset -3.000 m folds the trajectory"), std::string::npos)
+      << s.status().message();
+  o.offset = -2.0;  // within the corner radius: fine
+  EXPECT_TRUE(ComputeWorldStats(c, o).ok());
   // An offset that moves the path out of the world bounds names the file and the offset.
   const sim::WorldConfig me = LoadWorld("mapping_eval.yaml");
   WorldStatsOptions far;
