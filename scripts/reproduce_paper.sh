@@ -48,7 +48,7 @@ has() { "$vantage" --help 2>&1 | grep -q "$1"; }
 step "Sim2, all planners, $sim2_seeds seeds (Table II)"
 "$vantage" run sim2 --seeds "$sim2_seeds" "${sets[@]}" --jobs "$jobs" --out "$out/sim2" >"$out/logs/sim2.log"
 
-step "Sim1 offset sweep, $sim1_seeds seeds (Fig. 10, 11)"
+step "Sim1 offset sweep, $sim1_seeds seeds (Figs. 9b, 10, 11)"
 sed "s/^seeds: .*/seeds: $sim1_seeds/" configs/sweeps/sim1_offsets.yaml >"$out/sweeps/sim1_offsets.yaml"
 "$vantage" sweep "$out/sweeps/sim1_offsets.yaml" "${sets[@]}" --jobs "$jobs" --out "$out/sim1" >"$out/logs/sim1.log"
 
@@ -65,10 +65,20 @@ sed "s/^seeds: .*/seeds: $ablation_seeds/" configs/sweeps/solver_degree.yaml >"$
 "$vantage" sweep "$out/sweeps/solver_degree.yaml" "${sets[@]}" --jobs "$jobs" --out "$out/ablation" >"$out/logs/ablation.log"
 
 if has regression-eval; then
-  step "regression accuracy (Fig. 8/9)"
+  step "regression accuracy (Fig. 8)"
   "$vantage" regression-eval --out "$out/regression" >"$out/logs/regression.log"
 else
-  step "regression-eval not available in this vantage: Fig. 8/9 skipped"
+  step "regression-eval not available in this vantage: Fig. 8 skipped"
+fi
+
+if has world-stats; then
+  step "world surface shares of the fixed forward camera (Figs. 9a, 13a top views)"
+  mkdir -p "$out/worlds"
+  for spec in "sim1 0.6" "sim1 0.3" "sim1 0.0" "sim1 -0.3" "sim1 -0.6" "sim2 0.0" "mapping_eval 0.0"; do
+    set -- $spec
+    csv=$(printf "%s/worlds/%s_offset_%+.1f.csv" "$out" "$1" "$2")
+    "$vantage" world-stats "$1" --offset "$2" --csv "$csv" >"${csv%.csv}.txt" 2>>"$out/logs/worlds.log"
+  done
 fi
 
 step "information map layers (Fig. 6)"

@@ -24,5 +24,6 @@ void RegisterRegressionEvalCommand(CLI::App& app, ExitCode& exit_code);
 void RegisterMapEvalCommand(CLI::App& app, ExitCode& exit_code);
 void RegisterExportCommand(CLI::App& app, ExitCode& exit_code);
 void RegisterSlamCheckCommand(CLI::App& app, ExitCode& exit_code);
+void RegisterWorldStatsCommand(CLI::App& app, ExitCode& exit_code);
 
 }  // namespace vantage::cli

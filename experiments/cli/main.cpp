@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   vantage::cli::RegisterMapEvalCommand(app, exit_code);
   vantage::cli::RegisterExportCommand(app, exit_code);
   vantage::cli::RegisterSlamCheckCommand(app, exit_code);
+  vantage::cli::RegisterWorldStatsCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

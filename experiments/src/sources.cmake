@@ -4,6 +4,7 @@ target_sources(vantage_experiments PRIVATE src/planner_factory.cpp)
 target_sources(vantage_experiments PRIVATE
   src/sim/gimbal.cpp
   src/sim/observer.cpp
+  src/sim/raycast.cpp
   src/sim/robot.cpp
   src/sim/simulator.cpp
   src/sim/terrain.cpp
@@ -20,3 +21,4 @@ target_sources(vantage_experiments PRIVATE
   src/slam/tracking.cpp)
 target_sources(vantage_experiments PRIVATE src/regression_eval.cpp src/map_eval.cpp src/export.cpp
                                            src/slam_check.cpp)
+target_sources(vantage_experiments PRIVATE src/world_stats.cpp)

@@ -8,100 +8,21 @@
 #include <sstream>
 
 #include "random.h"
+#include "ray_shapes.h"
 
 namespace vantage::sim {
 namespace {
-
-// The crown sphere centre sits this fraction of the crown radius above the trunk top, so the
-// crown overlaps the trunk like a real tree's.
-constexpr double kCrownCentreAboveTrunk = 0.7;
 
 bool Fail(std::string* error, const std::string& message) {
   if (error) *error = message;
   return false;
 }
 
-// Ray p(t) = o + t d (|d| = 1) against shapes: the parameter interval [t_in, t_out] inside the
-// shape, or false.
-bool RaySphere(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& c,
-               double r, double* t_in, double* t_out) {
-  const Eigen::Vector3d oc = o - c;
-  const double b = oc.dot(d);
-  const double disc = b * b - (oc.squaredNorm() - r * r);
-  if (disc <= 0.0) return false;
-  const double s = std::sqrt(disc);
-  *t_in = -b - s;
-  *t_out = -b + s;
-  return true;
-}
-
-bool RayVerticalCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                         const Eigen::Vector2d& axis_xy, double r, double z_min, double z_max,
-                         double* t_in, double* t_out) {
-  // Lateral: |(o + t d)_xy - axis|^2 <= r^2.
-  const Eigen::Vector2d oc = o.head<2>() - axis_xy;
-  const Eigen::Vector2d dxy = d.head<2>();
-  const double a = dxy.squaredNorm();
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  if (a > 0.0) {
-    const double b = oc.dot(dxy);
-    const double disc = b * b - a * (oc.squaredNorm() - r * r);
-    if (disc <= 0.0) return false;
-    const double s = std::sqrt(disc);
-    lo = (-b - s) / a;
-    hi = (-b + s) / a;
-  } else if (oc.squaredNorm() > r * r) {
-    return false;
-  }
-  // Caps: z_min <= o_z + t d_z <= z_max.
-  if (d.z() != 0.0) {
-    double t0 = (z_min - o.z()) / d.z(), t1 = (z_max - o.z()) / d.z();
-    if (t0 > t1) std::swap(t0, t1);
-    lo = std::max(lo, t0);
-    hi = std::min(hi, t1);
-  } else if (o.z() < z_min || o.z() > z_max) {
-    return false;
-  }
-  if (lo >= hi) return false;
-  *t_in = lo;
-  *t_out = hi;
-  return true;
-}
-
-// Axis-aligned box in its local frame: slab test.
-bool RayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& half,
-            double* t_in, double* t_out) {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 3; ++i) {
-    if (d[i] != 0.0) {
-      double t0 = (-half[i] - o[i]) / d[i], t1 = (half[i] - o[i]) / d[i];
-      if (t0 > t1) std::swap(t0, t1);
-      lo = std::max(lo, t0);
-      hi = std::min(hi, t1);
-    } else if (std::abs(o[i]) > half[i]) {
-      return false;
-    }
-  }
-  if (lo >= hi) return false;
-  *t_in = lo;
-  *t_out = hi;
-  return true;
-}
-
-Eigen::Vector3d CrownCentre(const ObjectSpec& o, double base_z) {
-  return {o.position.x(), o.position.y(),
-          base_z + o.trunk_height + kCrownCentreAboveTrunk * o.crown_radius};
-}
-
-// Stele frame: world <- stele, origin at the box centre.
-Eigen::Isometry3d StelePose(const ObjectSpec& o, double base_z) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(o.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(o.position.x(), o.position.y(), base_z + 0.5 * o.size.z());
-  return T;
-}
+using internal::CrownCentre;
+using internal::RayBox;
+using internal::RaySphere;
+using internal::RayVerticalCylinder;
+using internal::StelePose;
 
 double ObjectSurfaceArea(const ObjectSpec& o) {
   if (o.kind == ObjectKind::kTree)
