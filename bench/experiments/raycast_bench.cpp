@@ -33,8 +33,8 @@ const View& Sim2View() {
       std::abort();
     }
     WorldOptions o = c->world;
-    o.grass.density = o.textureless.density = 0.0;
-    for (ObjectSpec& s : o.objects) s.model.density = 0.0;
+    o.grass.keypoint_density = o.textureless.keypoint_density = 0.0;
+    for (ObjectSpec& s : o.objects) s.model.keypoint_density = 0.0;
     StatusOr<World> w = World::Create(o);
     if (!w.ok()) std::abort();
     auto world = std::make_unique<World>(std::move(*w));

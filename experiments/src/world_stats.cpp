@@ -161,9 +161,9 @@ StatusOr<WorldStats> ComputeWorldStats(const sim::WorldConfig& config,
   // The camera poses do not depend on the landmarks, so the world is built without them (the
   // surfaces, terrain and objects are the same).
   sim::WorldOptions wo = config.world;
-  wo.grass.density = 0.0;
-  wo.textureless.density = 0.0;
-  for (sim::ObjectSpec& o : wo.objects) o.model.density = 0.0;
+  wo.grass.keypoint_density = 0.0;
+  wo.textureless.keypoint_density = 0.0;
+  for (sim::ObjectSpec& o : wo.objects) o.model.keypoint_density = 0.0;
   StatusOr<sim::World> world = sim::World::Create(wo);
   if (!world.ok()) return Status::InvalidArgument(config.source + ": " + world.status().message());
   StatusOr<sim::Polyline> path = config.TrajectoryWithOffset(options.offset);

@@ -10,9 +10,9 @@ namespace vantage::sim {
 namespace {
 
 World MakeWorld(WorldOptions o) {
-  o.grass.density = 0.0;
-  o.textureless.density = 0.0;
-  for (ObjectSpec& s : o.objects) s.model.density = 0.0;
+  o.grass.keypoint_density = 0.0;
+  o.textureless.keypoint_density = 0.0;
+  for (ObjectSpec& s : o.objects) s.model.keypoint_density = 0.0;
   StatusOr<World> w = World::Create(o);
   EXPECT_TRUE(w.ok()) << w.status().ToString();
   return std::move(*w);

@@ -43,7 +43,7 @@ Eigen::Isometry3d DownwardCamera(double h) {
 
 TEST(WorldStats, DownwardCameraOverADiscSeesTheAreaRatio) {
   sim::WorldOptions o;
-  o.grass.density = o.textureless.density = 0.0;
+  o.grass.keypoint_density = o.textureless.keypoint_density = 0.0;
   sim::Region pool;
   pool.surface = SurfaceClass::kWater;
   pool.disc = sim::Disc{Eigen::Vector2d(0.2, -0.1), 0.5};
