@@ -84,9 +84,9 @@ TEST(RgbdSlam, NoiseFreeFramesGiveNearZeroError) {
   const auto landmarks = UniformWorld(kRichDensity, 1);
   RenderNoise noise;  // exact pixels and depths; descriptors still differ per observation
   const SyntheticRun run = RenderRun(landmarks, CameraIntrinsics{},
-                                     ForwardDrive(45, kStep, kHeight, kPitch), noise, kFramePeriod, 2);
+                                     ForwardDrive(75, kStep, kHeight, kPitch), noise, kFramePeriod, 2);
   const RunOutput out = RunSlam(run, SlamOptions{});
-  ASSERT_EQ(CountOk(out), 45);
+  ASSERT_EQ(CountOk(out), 75);
   int keyframes = 0;
   for (const TrackResult& r : out.results) keyframes += r.is_keyframe;
   EXPECT_GE(keyframes, 4);  // local BA ran (it needs more than 2 keyframes)

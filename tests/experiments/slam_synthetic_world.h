@@ -25,6 +25,7 @@ struct Landmark {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double size = 0.1;  // physical extent of its texture [m] → the pyramid level it is seen at
   Descriptor descriptor{};
+  double response = 0.0;  // corner strength: with more visible than max_features, the strongest win
 };
 
 inline Descriptor RandomDescriptor(std::mt19937_64& rng) {
@@ -87,6 +88,7 @@ inline std::vector<Landmark> MakeGroundLandmarks(const std::vector<GroundPatch>&
       const double y = uy(rng);
       l.position = Eigen::Vector3d(x, y, uz(rng));
       l.size = us(rng);
+      l.response = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
       if (patterns.empty()) {
         l.descriptor = RandomDescriptor(rng);
       } else {
@@ -162,8 +164,15 @@ inline RenderedFrame RenderFrame(const std::vector<Landmark>& landmarks, const C
     if (uv.x() < 0 || uv.y() < 0 || uv.x() >= k.width || uv.y() >= k.height) continue;
     visible.push_back(static_cast<int>(i));
   }
+  // The extractor keeps the strongest corners (ORBextractor retains the best responses), so
+  // the same landmarks win frame after frame; the output order is shuffled.
+  if (static_cast<int>(visible.size()) > noise.max_features) {
+    std::stable_sort(visible.begin(), visible.end(), [&](int a, int b) {
+      return landmarks[a].response > landmarks[b].response;
+    });
+    visible.resize(noise.max_features);
+  }
   std::shuffle(visible.begin(), visible.end(), rng);
-  if (static_cast<int>(visible.size()) > noise.max_features) visible.resize(noise.max_features);
   for (int i : visible) {
     const Landmark& l = landmarks[i];
     const Eigen::Vector3d p_c = camera_from_world * l.position;

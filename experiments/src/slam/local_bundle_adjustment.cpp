@@ -134,8 +134,10 @@ bool SolveStage(const SlamContext& ctx, BaProblem* ba, int iterations, bool robu
   }
   if (used == 0 || iterations == 0) return true;
   ceres::Solver::Options options;
-  options.linear_solver_type = ceres::SPARSE_SCHUR;
-  options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  // Schur complement with the points eliminated, as before; the reduced camera system has at
+  // most (ba_max_local_keyframes + ba_max_fixed_keyframes)·6 rows, for which the dense
+  // factorisation is faster than SuiteSparse (measured: see docs/slam.md).
+  options.linear_solver_type = ceres::DENSE_SCHUR;
   options.linear_solver_ordering = ordering;
   options.max_num_iterations = iterations;
   options.num_threads = 1;  // determinism

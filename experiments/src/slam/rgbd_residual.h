@@ -113,6 +113,49 @@ inline double PredictedDepth(const double* q_cw, const double* t_cw, const Eigen
   return CameraFromWorld(q_cw, t_cw, p_w).z();
 }
 
+// Whitened residual at the camera-frame point p^c and its Jacobian ∂r/∂p^c (kRows × 3).
+template <int kRows>
+void ResidualAndCameraJacobian(const PinholeModel& model, const Measurement& z,
+                               const Eigen::Vector3d& p_c, double* residual,
+                               Eigen::Matrix<double, kRows, 3>* d_residual) {
+  const bool clamped = p_c.z() < kMinPredictedDepth;
+  const double depth = clamped ? kMinPredictedDepth : p_c.z();
+  const double inv_depth = 1.0 / depth;
+  const double s = z.inv_sigma;
+  const double u = model.fx * p_c.x() * inv_depth + model.cx;
+  residual[0] = (u - z.pixel.x()) * s;
+  residual[1] = (model.fy * p_c.y() * inv_depth + model.cy - z.pixel.y()) * s;
+  if constexpr (kRows == 3) residual[2] = (u - model.bf * inv_depth - z.u_right) * s;
+  if (d_residual == nullptr) return;
+  Eigen::Matrix<double, kRows, 3>& d = *d_residual;
+  d.setZero();
+  d(0, 0) = model.fx * inv_depth * s;
+  d(1, 1) = model.fy * inv_depth * s;
+  if (!clamped) {
+    d(0, 2) = -model.fx * p_c.x() * inv_depth * inv_depth * s;
+    d(1, 2) = -model.fy * p_c.y() * inv_depth * inv_depth * s;
+  }
+  if constexpr (kRows == 3) {
+    // u_R(p^c) = f_x x/z + c_x − bf/z: ∂/∂x = f_x/z, ∂/∂z = (−f_x x + bf)/z².
+    d(2, 0) = d(0, 0);
+    if (!clamped) d(2, 2) = (-model.fx * p_c.x() + model.bf) * inv_depth * inv_depth * s;
+  }
+}
+
+// Residual and its Jacobian in a left perturbation of the pose, T_cw ← Exp(δ)·T_cw with
+// δ = (ω, v): ∂p^c/∂δ = [−[p^c]×, I] (used by the pose-only optimiser).
+template <int kRows>
+void ResidualAndPoseJacobian(const PinholeModel& model, const Measurement& z,
+                             const Eigen::Vector3d& p_c, double* residual,
+                             Eigen::Matrix<double, kRows, 6>* jacobian) {
+  Eigen::Matrix<double, kRows, 3> d;
+  ResidualAndCameraJacobian<kRows>(model, z, p_c, residual, &d);
+  Eigen::Matrix3d p_hat;
+  p_hat << 0.0, -p_c.z(), p_c.y(), p_c.z(), 0.0, -p_c.x(), -p_c.y(), p_c.x(), 0.0;
+  jacobian->template leftCols<3>() = -d * p_hat;
+  jacobian->template rightCols<3>() = d;
+}
+
 // Analytic residual and Jacobians (row-major, Ceres layout); null Jacobians are skipped.
 template <int kRows>
 void EvaluateRgbd(const PinholeModel& model, const Measurement& z, const double* q_cw,
@@ -123,30 +166,12 @@ void EvaluateRgbd(const PinholeModel& model, const Measurement& z, const double*
   const Eigen::Vector3d v_cross_p = v.cross(p_w);
   const Eigen::Vector3d p_c = p_w + 2.0 * w * v_cross_p + 2.0 * v.cross(v_cross_p) +
                               Eigen::Map<const Eigen::Vector3d>(t_cw);
-  const bool clamped = p_c.z() < kMinPredictedDepth;
-  const double depth = clamped ? kMinPredictedDepth : p_c.z();
-  const double inv_depth = 1.0 / depth;
-  const double s = z.inv_sigma;
-  const double u = model.fx * p_c.x() * inv_depth + model.cx;
-  residual[0] = (u - z.pixel.x()) * s;
-  residual[1] = (model.fy * p_c.y() * inv_depth + model.cy - z.pixel.y()) * s;
-  if constexpr (kRows == 3) residual[2] = (u - model.bf * inv_depth - z.u_right) * s;
-  if (jacobian_q == nullptr && jacobian_t == nullptr && jacobian_p == nullptr) return;
-
-  // ∂r/∂p^c.
-  Eigen::Matrix<double, kRows, 3> d_residual;
-  d_residual.setZero();
-  d_residual(0, 0) = model.fx * inv_depth * s;
-  d_residual(1, 1) = model.fy * inv_depth * s;
-  if (!clamped) {
-    d_residual(0, 2) = -model.fx * p_c.x() * inv_depth * inv_depth * s;
-    d_residual(1, 2) = -model.fy * p_c.y() * inv_depth * inv_depth * s;
+  if (jacobian_q == nullptr && jacobian_t == nullptr && jacobian_p == nullptr) {
+    ResidualAndCameraJacobian<kRows>(model, z, p_c, residual, nullptr);
+    return;
   }
-  if constexpr (kRows == 3) {
-    // u_R(p^c) = f_x x/z + c_x − bf/z: ∂/∂x = f_x/z, ∂/∂z = (−f_x x + bf)/z².
-    d_residual(2, 0) = d_residual(0, 0);
-    if (!clamped) d_residual(2, 2) = (-model.fx * p_c.x() + model.bf) * inv_depth * inv_depth * s;
-  }
+  Eigen::Matrix<double, kRows, 3> d_residual;  // ∂r/∂p^c
+  ResidualAndCameraJacobian<kRows>(model, z, p_c, residual, &d_residual);
 
   using RowMajor3 = Eigen::Matrix<double, kRows, 3, Eigen::RowMajor>;
   using RowMajor4 = Eigen::Matrix<double, kRows, 4, Eigen::RowMajor>;

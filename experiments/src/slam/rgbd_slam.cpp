@@ -314,6 +314,7 @@ std::vector<MapPoint> RgbdSlam::map_points() const {
   for (const auto& [id, p] : impl_->map.points()) {
     out.push_back({id, p.position, static_cast<int>(p.observations.size())});
   }
+  std::sort(out.begin(), out.end(), [](const MapPoint& a, const MapPoint& b) { return a.id < b.id; });
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <unordered_map>
 #include <vector>
 
 #include "feature_grid.h"
@@ -127,15 +128,16 @@ class SlamMap {
   // Points of the keyframe with at least min_obs nObs (KeyFrame::TrackedMapPoints).
   int TrackedMapPoints(int keyframe, int min_obs) const;
 
-  std::map<MapPointId, MapPointData>& points() { return points_; }
-  const std::map<MapPointId, MapPointData>& points() const { return points_; }
+  // Lookup only (never iterated for results; RgbdSlam::map_points sorts by id).
+  std::unordered_map<MapPointId, MapPointData>& points() { return points_; }
+  const std::unordered_map<MapPointId, MapPointData>& points() const { return points_; }
   std::vector<KeyframeData>& keyframes() { return keyframes_; }
   const std::vector<KeyframeData>& keyframes() const { return keyframes_; }
   std::vector<MapPointUpdate>& updates() { return updates_; }
 
  private:
   const SlamContext* ctx_;
-  std::map<MapPointId, MapPointData> points_;  // ordered: deterministic iteration
+  std::unordered_map<MapPointId, MapPointData> points_;  // lookup only
   std::vector<KeyframeData> keyframes_;        // id = index; never removed
   std::vector<MapPointUpdate> updates_;
   MapPointId next_id_ = 0;

@@ -1,8 +1,7 @@
 #include "tracking.h"
 
-#include <ceres/ceres.h>
-
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
 namespace vantage::slam_internal {
@@ -69,22 +68,109 @@ int SearchByProjectionFromLastFrame(const SlamContext& ctx, const SlamMap& map,
 
 namespace {
 
-ceres::Solver::Options TrackingSolverOptions(int iterations) {
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = iterations;
-  options.num_threads = 1;  // determinism
-  options.logging_type = ceres::SILENT;
-  options.minimizer_progress_to_stdout = false;
-  return options;
-}
+// Relative cost decrease below which the pose iterations stop early (at 1e-10 the pose has
+// converged far below the pixel noise; g2o would run the remaining iterations for nothing).
+constexpr double kConvergedDecrease = 1e-10;
 
 struct PoseEdge {
   int keypoint = 0;
   Eigen::Vector3d p_w = Eigen::Vector3d::Zero();
   Measurement z;
-  std::unique_ptr<ceres::CostFunction> cost;
+  double chi2_gate = 0.0;   // chi2Mono / chi2Stereo
+  double huber2 = 0.0;      // δ² of the Huber kernel (deltaMono² / deltaStereo²)
 };
+
+// g2o's RobustKernelHuber ρ(e²) and its weight ρ'(e²).
+double HuberCost(double e2, double delta2) {
+  return e2 <= delta2 ? e2 : 2.0 * std::sqrt(delta2 * e2) - delta2;
+}
+double HuberWeight(double e2, double delta2) {
+  return e2 <= delta2 ? 1.0 : std::sqrt(delta2 / e2);
+}
+
+double SquaredError(const SlamContext& ctx, const PoseEdge& e, const Eigen::Isometry3d& cw) {
+  const Eigen::Vector3d p_c = cw * e.p_w;
+  double r[3] = {0.0, 0.0, 0.0};
+  if (e.z.has_right) {
+    ResidualAndCameraJacobian<3>(ctx.model, e.z, p_c, r, nullptr);
+  } else {
+    ResidualAndCameraJacobian<2>(ctx.model, e.z, p_c, r, nullptr);
+  }
+  return r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+}
+
+template <int kRows>
+void Accumulate(const SlamContext& ctx, const PoseEdge& e, const Eigen::Isometry3d& cw, bool robust,
+                Eigen::Matrix<double, 6, 6>* h, Eigen::Matrix<double, 6, 1>* g) {
+  Eigen::Matrix<double, kRows, 1> r;
+  Eigen::Matrix<double, kRows, 6> j;
+  ResidualAndPoseJacobian<kRows>(ctx.model, e.z, cw * e.p_w, r.data(), &j);
+  const double w = robust ? HuberWeight(r.squaredNorm(), e.huber2) : 1.0;
+  h->noalias() += w * j.transpose() * j;
+  g->noalias() += w * j.transpose() * r;
+}
+
+double Cost(const SlamContext& ctx, const std::vector<PoseEdge>& edges, const std::vector<char>& excluded,
+            const Eigen::Isometry3d& cw, bool robust) {
+  double cost = 0.0;
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (excluded[i]) continue;
+    const double e2 = SquaredError(ctx, edges[i], cw);
+    cost += robust ? HuberCost(e2, edges[i].huber2) : e2;
+  }
+  return cost;
+}
+
+// Levenberg–Marquardt over T_cw with the left update T ← (Exp(ω), v)·T, as g2o's
+// OptimizationAlgorithmLevenberg does for a VertexSE3Expmap (initial λ = 1e-5·max diag H,
+// λ shrunk on success, grown on failure; every trial counts as an iteration).
+void OptimizePose(const SlamContext& ctx, const std::vector<PoseEdge>& edges,
+                  const std::vector<char>& excluded, bool robust, int iterations,
+                  Eigen::Isometry3d* cw) {
+  double cost = Cost(ctx, edges, excluded, *cw, robust);
+  double lambda = -1.0;
+  double grow = 2.0;
+  bool relinearise = true;
+  Eigen::Matrix<double, 6, 6> h;
+  Eigen::Matrix<double, 6, 1> g;
+  for (int it = 0; it < iterations; ++it) {
+    if (relinearise) {
+      h.setZero();
+      g.setZero();
+      for (std::size_t i = 0; i < edges.size(); ++i) {
+        if (excluded[i]) continue;
+        if (edges[i].z.has_right) {
+          Accumulate<3>(ctx, edges[i], *cw, robust, &h, &g);
+        } else {
+          Accumulate<2>(ctx, edges[i], *cw, robust, &h, &g);
+        }
+      }
+      relinearise = false;
+    }
+    if (lambda < 0.0) lambda = 1e-5 * h.diagonal().maxCoeff();
+    const Eigen::Matrix<double, 6, 1> delta =
+        -(h + lambda * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(g);
+    if (!delta.allFinite()) return;
+    Eigen::Isometry3d update = Eigen::Isometry3d::Identity();
+    const double angle = delta.head<3>().norm();
+    if (angle > 0.0) update.linear() = Eigen::AngleAxisd(angle, delta.head<3>() / angle).toRotationMatrix();
+    update.translation() = delta.tail<3>();
+    const Eigen::Isometry3d trial = update * *cw;
+    const double trial_cost = Cost(ctx, edges, excluded, trial, robust);
+    if (std::isfinite(trial_cost) && trial_cost < cost) {
+      const bool converged = cost - trial_cost <= kConvergedDecrease * cost;
+      *cw = trial;
+      cost = trial_cost;
+      lambda = std::max(lambda / 3.0, 1e-12);
+      grow = 2.0;
+      relinearise = true;
+      if (converged) return;  // further iterations would not change the pose materially
+    } else {
+      lambda *= grow;
+      grow *= 2.0;
+    }
+  }
+}
 
 }  // namespace
 
@@ -100,50 +186,25 @@ int PoseOptimization(const SlamContext& ctx, const SlamMap& map, TrackedFrame* c
     e.keypoint = static_cast<int>(i);
     e.p_w = it->second.position;
     e.z = MakeMeasurement(ctx, cur->keypoints[i]);
-    if (e.z.has_right) {
-      e.cost = std::make_unique<TrackingCost<3>>(ctx.model, e.z, e.p_w);
-    } else {
-      e.cost = std::make_unique<TrackingCost<2>>(ctx.model, e.z, e.p_w);
-    }
-    edges.push_back(std::move(e));
+    e.chi2_gate = e.z.has_right ? o.chi2_rgbd : o.chi2_mono;
+    e.huber2 = e.chi2_gate;  // delta = sqrt(chi2 gate)
+    edges.push_back(e);
   }
   if (edges.size() < 3) return 0;  // nInitialCorrespondences < 3
 
-  ceres::HuberLoss huber_mono(std::sqrt(o.chi2_mono));  // deltaMono = sqrt(5.991)
-  ceres::HuberLoss huber_rgbd(std::sqrt(o.chi2_rgbd));  // deltaStereo = sqrt(7.815)
-  ceres::EigenQuaternionManifold manifold;
-  const PoseBlock initial = cur->pose;
+  const Eigen::Isometry3d initial = cur->pose.CameraFromWorld();
   std::vector<char> outlier(edges.size(), 0);
   int bad = 0;
   for (int round = 0; round < o.tracking_rounds; ++round) {
-    PoseBlock trial = initial;  // every round restarts from the initial estimate
-    ceres::Problem::Options problem_options;
-    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(problem_options);
-    problem.AddParameterBlock(trial.q, 4, &manifold);
-    problem.AddParameterBlock(trial.t, 3);
-    const bool robust = round < o.tracking_robust_rounds;
-    int used = 0;
-    for (std::size_t e = 0; e < edges.size(); ++e) {
-      if (outlier[e]) continue;
-      ceres::LossFunction* loss =
-          robust ? (edges[e].z.has_right ? static_cast<ceres::LossFunction*>(&huber_rgbd)
-                                         : &huber_mono)
-                 : nullptr;
-      problem.AddResidualBlock(edges[e].cost.get(), loss, trial.q, trial.t);
-      ++used;
-    }
-    if (used < 3) break;  // nothing left to estimate a pose from
-    ceres::Solver::Summary summary;
-    ceres::Solve(TrackingSolverOptions(o.tracking_iterations), &problem, &summary);
-    if (!summary.IsSolutionUsable() || !trial.AllFinite()) break;
+    if (static_cast<int>(edges.size()) - std::count(outlier.begin(), outlier.end(), 1) < 3) break;
+    Eigen::Isometry3d cw = initial;  // every round restarts from the initial estimate
+    OptimizePose(ctx, edges, outlier, round < o.tracking_robust_rounds, o.tracking_iterations, &cw);
+    const PoseBlock trial = PoseBlock::FromCameraFromWorld(cw);
+    if (!trial.AllFinite()) break;
     cur->pose = trial;
     bad = 0;
     for (std::size_t e = 0; e < edges.size(); ++e) {
-      const double chi2 = SquaredWhitenedError(ctx.model, edges[e].z, trial.q, trial.t, edges[e].p_w);
-      outlier[e] = chi2 > (edges[e].z.has_right ? o.chi2_rgbd : o.chi2_mono);
+      outlier[e] = SquaredError(ctx, edges[e], cw) > edges[e].chi2_gate;
       bad += outlier[e];
     }
     if (edges.size() < 10) break;  // optimizer.edges().size() < 10

@@ -133,8 +133,8 @@ struct SlamOptions {
   int cull_max_observations = 3;       // nThObs (RGB-D): <= this after 2 keyframes → removed
   // Keyframes optimised by local BA: the new one and its best covisible ones (ORB-SLAM2:
   // all covisible; capped here to bound the cost).
-  int ba_max_local_keyframes = 10;
-  int ba_max_fixed_keyframes = 10;  // keyframes observing local points, held fixed (capped)
+  int ba_max_local_keyframes = 5;
+  int ba_max_fixed_keyframes = 5;   // keyframes observing local points, held fixed (capped)
   int ba_iterations = 5;            // optimize(5) with Huber …
   int ba_refine_iterations = 10;    // … outliers removed, optimize(10) without it
   double map_update_min_move = 1e-3;  // [m] moves smaller than this are not reported
