@@ -54,11 +54,14 @@ double ThreadCpuSeconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// range(0): landmark density [1/m²]; range(1): SlamOptions::ba_max_local_keyframes.
+// range(0): landmark density [1/m²]; range(1): SlamOptions::ba_max_local_keyframes;
+// range(2): SlamOptions::ba_max_fixed_keyframes; range(3): ba_refine_iterations.
 void BM_SlamSequence(benchmark::State& state) {
   const slam_test::SyntheticRun& run = Sequence(static_cast<double>(state.range(0)));
   SlamOptions options;
   options.ba_max_local_keyframes = static_cast<int>(state.range(1));
+  options.ba_max_fixed_keyframes = static_cast<int>(state.range(2));
+  options.ba_refine_iterations = static_cast<int>(state.range(3));
   options.initial_pose = run.true_poses.front();
   double tracking_s = 0.0, keyframe_s = 0.0;
   double tracking_frames = 0.0, keyframe_frames = 0.0, features = 0.0;
@@ -90,15 +93,19 @@ void BM_SlamSequence(benchmark::State& state) {
   state.counters["keyframe_ms"] = 1e3 * keyframe_s / std::max(keyframe_frames, 1.0);
   state.counters["average_ms"] = 1e3 * (tracking_s + keyframe_s) / std::max(frames, 1.0);
 }
+const SlamOptions kDefaults;
 BENCHMARK(BM_SlamSequence)
-    ->ArgsProduct({{15, 30, 60}, {SlamOptions{}.ba_max_local_keyframes}})
-    ->ArgNames({"density", "ba_kf"})
+    ->ArgsProduct({{15, 30, 60},
+                   {kDefaults.ba_max_local_keyframes},
+                   {kDefaults.ba_max_fixed_keyframes},
+                   {kDefaults.ba_refine_iterations}})
+    ->ArgNames({"density", "ba_local", "ba_fixed", "ba_refine"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-// The local-BA size trade-off on the typical (~1000 features) frame.
+// The local-BA size trade-off on the typical (1000 features) frame.
 BENCHMARK(BM_SlamSequence)
-    ->ArgsProduct({{30}, {3, 5, 20}})
-    ->ArgNames({"density", "ba_kf"})
+    ->ArgsProduct({{30}, {3, 5, 10}, {2, 5}, {5, 10}})
+    ->ArgNames({"density", "ba_local", "ba_fixed", "ba_refine"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

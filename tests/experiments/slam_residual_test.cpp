@@ -147,6 +147,42 @@ TEST(RgbdResidual, AnalyticJacobiansMatchFiniteDifferences) {
   }
 }
 
+// The pose-only optimiser's Jacobian in the left perturbation T ← (Exp(ω), v)·T against
+// central differences of the residual under that very perturbation, all three rows.
+TEST(RgbdResidual, PoseJacobianMatchesFiniteDifferencesOfTheLeftPerturbation) {
+  std::mt19937_64 rng(91);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const PinholeModel model = Model();
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Vector3d p_c(unit(rng), unit(rng), 1.0 + 3.0 * std::abs(unit(rng)));
+    Measurement z;
+    z.pixel = Eigen::Vector2d(320.0 + 30.0 * unit(rng), 240.0 + 30.0 * unit(rng));
+    z.has_right = true;
+    z.u_right = z.pixel.x() - model.bf / (p_c.z() + 0.1 * unit(rng));
+    z.inv_sigma = 1.0 / std::pow(1.2, trial % 8);
+    double r[3];
+    Eigen::Matrix<double, 3, 6> j;
+    ResidualAndPoseJacobian<3>(model, z, p_c, r, &j);
+    constexpr double kH = 1e-6;
+    for (int c = 0; c < 6; ++c) {
+      auto perturbed = [&](double h) {
+        Eigen::Matrix<double, 6, 1> delta = Eigen::Matrix<double, 6, 1>::Zero();
+        delta[c] = h;
+        Eigen::Isometry3d update = Eigen::Isometry3d::Identity();
+        if (c < 3) update.linear() = Eigen::AngleAxisd(h, Eigen::Vector3d::Unit(c)).toRotationMatrix();
+        update.translation() = delta.tail<3>();
+        Eigen::Vector3d out;
+        ResidualAndCameraJacobian<3>(model, z, update * p_c, out.data(), nullptr);
+        return out;
+      };
+      const Eigen::Vector3d numeric = (perturbed(kH) - perturbed(-kH)) / (2.0 * kH);
+      for (int row = 0; row < 3; ++row) {
+        EXPECT_NEAR(j(row, c), numeric[row], 1e-5 * (1.0 + std::abs(numeric[row]))) << "row " << row << " col " << c;
+      }
+    }
+  }
+}
+
 TEST(RgbdResidual, PointBehindCameraGivesFiniteResidual) {
   const PinholeModel model = Model();
   Measurement z;

@@ -1,53 +1,51 @@
 #pragma once
-// RgbdSlam: a feature-based RGB-D visual SLAM estimator without loop closure (the role
-// ORB-SLAM2 plays in the paper's Sec. V runs), driven by the simulator's Frames.
+// RgbdSlam: a feature-based RGB-D visual SLAM estimator that behaves like ORB-SLAM2's RGB-D
+// tracking and local mapping without loop closure (the role ORB-SLAM2 plays in the paper's
+// Sec. V runs), driven by the simulator's Frames. docs/slam.md gives every step and
+// constant with its ORB-SLAM2 source (file, function).
 //
-// Model. A map point j has a world position p_j^w. A frame observes it as a Feature with a
-// pixel u and (optionally) a depth d. With the camera pose T_cw = (R, t) (camera←world),
-// p^c = R p_j^w + t and the whitened residual of one observation is
-//     r = [ (π(p^c) - u) / σ_p ,  (p^c_z - d) / σ_z(d) ],   σ_z(d) = c_z · d²,
-// π the pinhole projection of CameraIntrinsics; the depth row is dropped when d <= 0. σ_p
-// and c_z follow the paper's Sec. V-B feature noise: δp² = 0.25 px² (σ_p = 0.5 px) and
-// δz = 1.425e-6·z² read as a standard deviation in mm with z in mm (the Kinect model of
-// Khoshelham & Elberink that Proença & Gao cite), i.e. σ_z = 1.425e-3·z² in metres.
-// Each residual block goes through a Huber loss whose threshold is the χ² gate of its
-// dimension (5.991 for 2 rows, 7.815 for 3 rows: 95 %), as ORB-SLAM2 does.
+// Model. A map point j has a world position p_j^w, a representative 256-bit descriptor, a
+// mean viewing direction and a distance range [d_min, d_max] in which it can be detected.
+// A keypoint has a pixel (u, v), a pyramid level o and, with a depth d, the virtual right
+// coordinate u_R = u − bf/d (bf = virtual_baseline·fx, ORB-SLAM2's Camera.bf). With the
+// camera pose T_cw = (R, t) and p^c = R p^w + t, the whitened residual is
+//     r = [ f_x x/z + c_x − u,  f_y y/z + c_y − v,  f_x x/z + c_x − bf/z − u_R ] / σ_o,
+// σ_o = scale_factor^o px (ORB-SLAM2's nominal per-level σ, Frame::mvInvLevelSigma2; the
+// estimator never knows the sensor's true noise); the third row is dropped without depth.
+// Observations are gated by χ² 5.991 (2 rows) / 7.815 (3 rows) and robustified by a Huber
+// kernel of the same threshold.
 //
-// Pipeline per frame (ProcessFrame):
-//  1. Association: a Feature matches the map point created from a Feature with the same
-//     `match_id` (the simulated descriptor match) if that point, at the predicted pose, is
-//     in front of the camera and near the image (`association_margin`). Wrong ids that
-//     pass are caught in step 2. A map point is fixed while tracking; its own uncertainty
-//     is folded into the residual covariance as Σ(1 + 1/n), n its keyframe observations.
-//  2. Tracking: the pose is predicted by constant velocity (optionally on the robot base,
-//     using the known change of the gimbal angles, see SlamOptions::base_from_camera), then
-//     min Σ ρ(‖r‖²) over the pose only (Ceres, EigenQuaternionManifold + R³), in
-//     `tracking_rounds` rounds: after each round every match is χ²-tested at the new pose
-//     and only inliers enter the next round. If fewer than `min_inliers` survive, tracking
-//     is retried from the last pose (zero motion); if that fails too the estimator is LOST.
-//  3. Keyframes: inliers < `keyframe_min_inliers`; or, at least `keyframe_min_interval`
-//     frames after the last keyframe, any of: inliers among the points the last keyframe
-//     observes < `keyframe_tracked_ratio` × that keyframe's observations; translation >
-//     `keyframe_max_translation`; rotation > `keyframe_max_rotation`; at least
-//     `keyframe_max_interval` frames since the last keyframe. A keyframe records its
-//     inlier observations and creates a map point for every feature with a valid depth
-//     whose match_id has no point yet, at T_wc·π⁻¹(u, d) with the ESTIMATED pose.
-//  4. Local bundle adjustment at each keyframe: the last `ba_window_size` keyframes and all
-//     points they observe are optimised with Ceres (SPARSE_SCHUR, SuiteSparse, points
-//     eliminated first); up to `ba_max_fixed_keyframes` older keyframes that observe those
-//     points contribute residuals with fixed poses (if none exists, the oldest window
-//     keyframe is fixed: the gauge). Afterwards observations failing the χ² gate are removed,
-//     points without observations or with an inlier ratio below `cull_min_inlier_ratio`
-//     over at least `cull_min_matches` matches are removed.
-//  5. Map updates: every insertion, every move of more than `map_update_min_move` since the
-//     last reported position, and every removal is queued for TakeMapUpdates().
-//
-// Not modelled: loop closure, relocalisation (LOST is final — the paper's × markers), real
-// descriptor matching / projection search, multi-threading (everything runs synchronously
-// inside ProcessFrame, so results are deterministic).
+// Pipeline per frame (ProcessFrame), all synchronous and deterministic:
+//  1. Initialisation: the first frame with more than `min_init_features` keypoints becomes
+//     keyframe 0 at `initial_pose`, with a map point per keypoint with depth.
+//  2. Motion model: T_cw predicted by constant velocity (optionally, `use_gimbal_prior`,
+//     constant velocity of the robot base with the gimbal encoder angles composed on). The
+//     last frame's inlier points are projected and matched within th·scale^o px (th = 15,
+//     again with 2·th if < 20 matches) on levels chosen by the forward/backward motion, by
+//     the least Hamming distance ≤ TH_HIGH (100); then pose optimisation (4 rounds of 10
+//     LM iterations from the prediction, χ² re-classification after each, Huber dropped
+//     after round 3). Fewer than 10 map inliers: retried from the last pose.
+//  3. Local map: the keyframes observing the current matches, plus for each the best not-
+//     yet-included covisible neighbour (of its 10 best), child and parent (≤ 80); their
+//     points in the frustum (predicted level from the distance, viewing cos > 0.5, distance
+//     in [0.8·d_min, 1.2·d_max]) are matched within 3·(2.5 or 4)·scale px on levels
+//     [pred−1, pred] with the 0.8 ratio test on the same level; pose optimisation again.
+//     Fewer than `min_inliers` (30) inliers: LOST (final; no relocalisation).
+//  4. Keyframe (NeedNewKeyFrame for RGB-D: tracked ratio vs the reference keyframe, close
+//     points below 40 baselines, max interval, and `keyframe_min_interval` standing in for
+//     a busy mapper): observations added, new points from the closest keypoints with depth,
+//     covisibility updated; then point culling (found ratio < 0.25, or too few observations
+//     after 2 keyframes), new points matched with neighbour keyframes, and local bundle
+//     adjustment (Ceres, Schur) of the keyframe and its best covisible ones with the other
+//     observers held fixed, followed by outlier-observation removal.
+//  5. Map updates: insertions, moves of more than `map_update_min_move` and removals are
+//     queued for TakeMapUpdates().
+// The map is never searched globally: a place seen again after its keyframes left the
+// local map gets new points (no loop closure, as in the paper's runs).
 //
 // Usage:
-//   vantage::SlamOptions options;                   // documented defaults
+//   vantage::SlamOptions options;                   // documented ORB-SLAM2 defaults
+//   options.initial_pose = first_camera_pose;       // world←camera of the first frame
 //   vantage::RgbdSlam slam(options, intrinsics);
 //   for (const vantage::Frame& frame : frames) {
 //     vantage::StatusOr<vantage::TrackResult> r = slam.ProcessFrame(frame);
@@ -144,7 +142,7 @@ struct SlamOptions {
 };
 
 enum class TrackStatus {
-  kInitialising,  // no map yet: the frame had too few features with a valid depth
+  kInitialising,  // no map yet: no frame had more than min_init_features keypoints
   kOk,            // pose tracked
   kLost,          // tracking lost at this or an earlier frame; no relocalisation
 };
