@@ -26,7 +26,11 @@ struct BaProblem {
   std::vector<MapPointId> point_ids;
   std::vector<Eigen::Vector3d> positions;
   std::vector<BaEdge> edges;
+  std::vector<std::pair<MapPointId, int>> riders;  // single-observer points, their keyframe
 };
+
+void AddPointsAndEdges(const SlamContext& ctx, const SlamMap& map, const std::set<MapPointId>& points,
+                       BaProblem* out);
 
 // Local keyframes: `keyframe` and its best covisible ones (capped); local points: all they
 // observe; fixed keyframes: others observing local points, most observations first (capped).
@@ -71,8 +75,35 @@ BaProblem SelectProblem(const SlamContext& ctx, const SlamMap& map, int keyframe
     const auto oldest = std::min_element(ba.keyframes.begin(), ba.keyframes.end());
     ba.fixed[oldest - ba.keyframes.begin()] = 1;
   }
+  AddPointsAndEdges(ctx, map, points, &ba);
+  return ba;
+}
+
+// The points observed by at least two problem keyframes, and their edges.
+void AddPointsAndEdges(const SlamContext& ctx, const SlamMap& map, const std::set<MapPointId>& points,
+                       BaProblem* out) {
+  BaProblem& ba = *out;
+  const auto& kfs = map.keyframes();
+  // A point seen by one problem keyframe only is fitted exactly by its own 2 or 3 residual
+  // rows (3 unknowns) and carries no information on any pose: leaving it out changes neither
+  // the optimum nor the outlier tests, only the cost.
+  const std::set<int> in_problem(ba.keyframes.begin(), ba.keyframes.end());
   std::map<MapPointId, int> slot;
+  std::map<int, int> problem_index;  // keyframe id → index in ba.keyframes
+  for (std::size_t j = 0; j < ba.keyframes.size(); ++j) problem_index[ba.keyframes[j]] = static_cast<int>(j);
   for (MapPointId id : points) {
+    int observers = 0;
+    int observer = -1;
+    for (const auto& [k, keypoint] : map.points().at(id).observations) {
+      if (in_problem.count(k) == 0) continue;
+      ++observers;
+      observer = problem_index.at(k);
+    }
+    if (observers < 2) {
+      // It follows its keyframe rigidly instead (the optimum of its own residual).
+      if (observers == 1 && !ba.fixed[observer]) ba.riders.emplace_back(id, observer);
+      continue;
+    }
     slot[id] = static_cast<int>(ba.point_ids.size());
     ba.point_ids.push_back(id);
     ba.positions.push_back(map.points().at(id).position);
@@ -94,7 +125,6 @@ BaProblem SelectProblem(const SlamContext& ctx, const SlamMap& map, int keyframe
       ba.edges.push_back(std::move(e));
     }
   }
-  return ba;
 }
 
 // One optimisation stage over the non-excluded edges; false if the solution is unusable.
@@ -185,8 +215,15 @@ int LocalBundleAdjustment(const SlamContext& ctx, SlamMap* map, int keyframe) {
   }
   int moved = 0;
   for (std::size_t s = 0; s < ba.point_ids.size(); ++s) moved += map->MovePoint(ba.point_ids[s], ba.positions[s]);
+  for (const auto& [id, j] : ba.riders) {
+    const Eigen::Isometry3d motion = ba.poses[j].WorldFromCamera() * initial_poses[j].CameraFromWorld();
+    moved += map->MovePoint(id, motion * map->points().at(id).position);
+  }
   for (const auto& [id, kf] : rejected) map->EraseObservation(id, kf);
   for (MapPointId id : ba.point_ids) {
+    if (map->points().count(id) != 0) map->UpdateNormalAndDepth(id);
+  }
+  for (const auto& [id, j] : ba.riders) {
     if (map->points().count(id) != 0) map->UpdateNormalAndDepth(id);
   }
   return moved;
