@@ -196,6 +196,7 @@ StatusOr<Settings> ReadSettings(const Config& c, std::uint64_t seed) {
   s.sim.initial_pitch = r.Real("gimbal.initial_pitch_deg", -30.0, 80.0) * kDegToRad;
 
   s.slam.min_inliers = r.Int("slam.min_inliers", 3, 10000);
+  s.slam.min_init_features = r.Int("slam.min_init_features", 0, 100000);
   s.slam.ba_max_local_keyframes = r.Int("slam.ba_max_local_keyframes", 1, 1000);
   s.slam.keyframe_min_interval = r.Int("slam.keyframe_min_interval", 0, 1000);
   s.slam.keyframe_max_interval = r.Int("slam.keyframe_max_interval", 1, 100000);

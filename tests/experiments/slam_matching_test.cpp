@@ -204,7 +204,6 @@ TEST(SlamMatching, InvalidOptionsNameTheField) {
       {"tracking_robust_rounds", [](SlamOptions& o) { o.tracking_robust_rounds = -1; }},
       {"chi2_mono", [](SlamOptions& o) { o.chi2_mono = -1.0; }},
       {"chi2_rgbd", [](SlamOptions& o) { o.chi2_rgbd = 0.0; }},
-      {"use_gimbal_prior", [](SlamOptions& o) { o.use_gimbal_prior = true; }},
       {"keyframe_tracked_ratio", [](SlamOptions& o) { o.keyframe_tracked_ratio = 1.5; }},
       {"keyframe_max_interval", [](SlamOptions& o) { o.keyframe_max_interval = 0; }},
       {"keyframe_min_interval", [](SlamOptions& o) { o.keyframe_min_interval = -1; }},

@@ -69,9 +69,6 @@ bool SlamOptions::IsValid(std::string* error) const {
          at_least(tracking_iterations, 1, "tracking_iterations") &&
          at_least(tracking_robust_rounds, 0, "tracking_robust_rounds") &&
          positive(chi2_mono, "chi2_mono") && positive(chi2_rgbd, "chi2_rgbd") &&
-         (!use_gimbal_prior || base_from_camera
-              ? true
-              : Fail(error, "use_gimbal_prior", "false unless base_from_camera is set", 1)) &&
          in_unit(keyframe_tracked_ratio, "keyframe_tracked_ratio") &&
          at_least(keyframe_max_interval, 1, "keyframe_max_interval") &&
          at_least(keyframe_min_interval, 0, "keyframe_min_interval") &&

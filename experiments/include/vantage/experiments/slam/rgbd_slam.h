@@ -111,7 +111,8 @@ struct SlamOptions {
   // Optional gimbal kinematics for the motion prior (not in ORB-SLAM2, OFF by default): the
   // camera pose relative to the robot base for encoder angles (yaw, pitch). Used only when
   // use_gimbal_prior is true: constant velocity is then applied to the base pose
-  // T_wb = T_wc·T_bc⁻¹ and the new frame's T_bc is composed on.
+  // T_wb = T_wc·T_bc⁻¹ and the new frame's T_bc is composed on. Without base_from_camera the
+  // flag has no effect (the caller may set the kinematics after validating the options).
   bool use_gimbal_prior = false;
   std::function<Eigen::Isometry3d(double yaw, double pitch)> base_from_camera;
 
