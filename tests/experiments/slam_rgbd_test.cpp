@@ -369,6 +369,38 @@ TEST(RgbdSlam, GimbalPriorIsOffByDefaultAndPredictsCommandedTurns) {
   (void)plain_ok;
 }
 
+TEST(RgbdSlam, RepetitiveTextureCostsMatchesAndAccuracy) {
+  // 3 base patterns shared by all landmarks (1 % flips each): neighbours look alike, the
+  // ratio test discards many local-map candidates and the χ² gate some wrong motion-model
+  // matches, so fewer points are tracked than on unique texture; wrong matches that pass
+  // (no orientation check, no BoW) make it drift more — ORB-SLAM2's known weakness.
+  const auto poses = ForwardDrive(90, kStep, kHeight, kPitch);
+  slam_test::Texture repetitive;
+  repetitive.repetitive_patterns = 3;
+  repetitive.repetitive_flip = 0.01;
+  const auto unique_world = MakeGroundLandmarks({{-2.0, 16.0, -9.0, 9.0, kRichDensity}}, kJitter, 41);
+  const auto repetitive_world =
+      MakeGroundLandmarks({{-2.0, 16.0, -9.0, 9.0, kRichDensity}}, kJitter, 41, repetitive);
+  const SyntheticRun unique = RenderRun(unique_world, CameraIntrinsics{}, poses, PaperNoise(), kFramePeriod, 42);
+  const SyntheticRun alike = RenderRun(repetitive_world, CameraIntrinsics{}, poses, PaperNoise(), kFramePeriod, 42);
+  const RunOutput unique_out = RunSlam(unique, SlamOptions{});
+  const RunOutput alike_out = RunSlam(alike, SlamOptions{});
+  ASSERT_EQ(CountOk(unique_out), 90);
+  ASSERT_EQ(CountOk(alike_out), 90);
+  double unique_inliers = 0.0, alike_inliers = 0.0;
+  for (int f = 1; f < 90; ++f) {
+    unique_inliers += unique_out.results[f].num_inliers;
+    alike_inliers += alike_out.results[f].num_inliers;
+  }
+  EXPECT_LT(alike_inliers, 0.9 * unique_inliers) << "unique " << unique_inliers << " alike " << alike_inliers;
+  const double unique_rmse = PositionRmse(unique_out.trajectory, unique);
+  const double alike_rmse = PositionRmse(alike_out.trajectory, alike);
+  RecordProperty("unique_rmse_m", std::to_string(unique_rmse));
+  RecordProperty("repetitive_rmse_m", std::to_string(alike_rmse));
+  EXPECT_LT(unique_rmse, 0.02);
+  EXPECT_GT(alike_rmse, 1.5 * unique_rmse) << "unique " << unique_rmse << " repetitive " << alike_rmse;
+}
+
 TEST(RgbdSlam, RevisitAfterTheLocalMapMovedOnCreatesNewPointsInsteadOfClosingTheLoop) {
   // Once around a circle back to the start. The start's keyframes have long left the local
   // map (no covisibility with the recent ones), so the revisit must be tracked with NEW
