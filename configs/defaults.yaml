@@ -39,7 +39,7 @@ gimbal:
 slam:
   min_inliers: 30             # LOST below this many inliers after TrackLocalMap (ORB-SLAM2 Tracking.cc)
   min_init_features: 500      # a frame initialises the map only with more keypoints (Tracking::StereoInitialization)
-  ba_max_local_keyframes: 10  # keyframes optimised by local BA (ORB-SLAM2: all covisible; capped for cost)
+  ba_max_local_keyframes: 5   # keyframes optimised by local BA (ORB-SLAM2: all covisible; capped for cost, see docs/slam.md)
   keyframe_min_interval: 3    # frames before the synchronous local mapper counts as idle (stands in for ORB-SLAM2's busy mapper)
   keyframe_max_interval: 15   # mMaxFrames = camera fps (Tracking.cc; our camera runs at 15 Hz)
   virtual_baseline: 0.075     # b [m], bf = b·fx (Camera.bf; Kinect v1 baseline 7.5 cm, Khoshelham & Elberink 2012)
