@@ -1,5 +1,7 @@
 #include "vantage/io/point_file.h"
 
+#include "vantage/io/bounded_input.h"
+
 #include <algorithm>
 #include <bit>
 #include <cctype>
@@ -51,31 +53,41 @@ bool ParseId(const std::string& s, std::uint64_t* v) {
   return r.ec == std::errc() && r.ptr == end;
 }
 
-}  // namespace
+// A header line names its columns: every field starts with a letter or '_' (`x,y,z,id`).
+// `1;2;3` is not a header (it is a malformed record).
+bool IsHeader(const std::vector<std::string>& fields) {
+  if (fields.empty()) return false;
+  for (const std::string& f : fields) {
+    if (f.empty()) return false;
+    const unsigned char c = static_cast<unsigned char>(f.front());
+    if (!std::isalpha(c) && c != '_') return false;
+  }
+  return true;
+}
 
-StatusOr<std::vector<MapPoint>> ReadPointCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Status::IoError(path + ": cannot open point file");
+StatusOr<std::vector<MapPoint>> ReadPointCsvFrom(BoundedLineReader& reader) {
+  const std::string& path = reader.name();
   std::vector<MapPoint> points;
   std::set<std::uint64_t> ids;
   bool has_id_column = false;
   bool first_line = true;    // the only line that may be a header
   bool first_record = true;  // the first data line fixes whether there is an id column
   std::string line;
-  long line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (true) {
+    StatusOr<bool> got = reader.Next(&line);
+    if (!got.ok()) return got.status();
+    if (!*got) break;
+    const long line_no = static_cast<long>(reader.line_number());
     const auto first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
     const std::vector<std::string> f = Fields(line);
-    double probe = 0.0;
-    const bool header = first_line && !f.empty() && !ParseDouble(f[0], &probe);
+    const bool header = first_line && IsHeader(f);
     first_line = false;
     if (header) continue;
     if (f.size() != 3 && f.size() != 4) {
       return Status::ParseError(Where(path, line_no) + "expected 3 or 4 fields (x,y,z[,id]), got " +
-                                std::to_string(f.size()));
+                                std::to_string(f.size()) +
+                                " (fields are separated by commas or whitespace)");
     }
     if (first_record) has_id_column = f.size() == 4;
     first_record = false;
@@ -87,8 +99,9 @@ StatusOr<std::vector<MapPoint>> ReadPointCsv(const std::string& path) {
     for (int k = 0; k < 3; ++k) {
       if (!ParseDouble(f[static_cast<size_t>(k)], &p.position[k]) ||
           !std::isfinite(p.position[k])) {
-        return Status::ParseError(Where(path, line_no) + "field " + std::to_string(k + 1) + " '" +
-                                  f[static_cast<size_t>(k)] + "' is not a finite number");
+        return Status::ParseError(Where(path, line_no) + "field " + std::to_string(k + 1) + " " +
+                                  QuoteField(f[static_cast<size_t>(k)]) +
+                                  " is not a finite number");
       }
     }
     if (has_id_column) {
@@ -108,18 +121,22 @@ StatusOr<std::vector<MapPoint>> ReadPointCsv(const std::string& path) {
   return points;
 }
 
-StatusOr<std::vector<MapPoint>> ReadPointPly(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::IoError(path + ": cannot open point file");
+StatusOr<std::vector<MapPoint>> ReadPointPlyFrom(BoundedLineReader& reader) {
+  const std::string& path = reader.name();
   std::string line;
   long line_no = 0;
+  Status read_error = Status::Ok();
   auto next_line = [&]() -> bool {
-    if (!std::getline(in, line)) return false;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    return true;
+    StatusOr<bool> got = reader.Next(&line);
+    if (!got.ok()) {
+      read_error = got.status();
+      return false;
+    }
+    line_no = static_cast<long>(reader.line_number());
+    return *got;
   };
   if (!next_line() || line != "ply") {
+    VANTAGE_RETURN_IF_ERROR(read_error);
     return Status::ParseError(Where(path, 1) + "not a PLY file (first line must be 'ply')");
   }
   enum class Format { kNone, kAscii, kBinaryLe } format = Format::kNone;
@@ -133,7 +150,10 @@ StatusOr<std::vector<MapPoint>> ReadPointPly(const std::string& path) {
   bool in_vertex = false;
   bool vertex_seen = false;
   while (true) {
-    if (!next_line()) return Status::ParseError(Where(path, line_no) + "missing 'end_header'");
+    if (!next_line()) {
+      VANTAGE_RETURN_IF_ERROR(read_error);
+      return Status::ParseError(Where(path, line_no) + "missing 'end_header'");
+    }
     std::istringstream ss(line);
     std::string word;
     ss >> word;
@@ -147,7 +167,7 @@ StatusOr<std::vector<MapPoint>> ReadPointPly(const std::string& path) {
       } else if (f == "binary_little_endian") {
         format = Format::kBinaryLe;
       } else {
-        return Status::ParseError(Where(path, line_no) + "unsupported PLY format '" + f + "'");
+        return Status::ParseError(Where(path, line_no) + "unsupported PLY format " + QuoteField(f));
       }
     } else if (word == "element") {
       std::string name;
@@ -188,11 +208,11 @@ StatusOr<std::vector<MapPoint>> ReadPointPly(const std::string& path) {
         }
       }
       if (p.bytes == 0) {
-        return Status::ParseError(Where(path, line_no) + "unknown property type '" + type + "'");
+        return Status::ParseError(Where(path, line_no) + "unknown property type " + QuoteField(type));
       }
       vertex_props.push_back(p);
     } else {
-      return Status::ParseError(Where(path, line_no) + "unexpected header line '" + line + "'");
+      return Status::ParseError(Where(path, line_no) + "unexpected header line " + QuoteField(line));
     }
   }
   if (format == Format::kNone) return Status::ParseError(path + ": PLY header has no format line");
@@ -212,13 +232,26 @@ StatusOr<std::vector<MapPoint>> ReadPointPly(const std::string& path) {
   if (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0) {
     return Status::ParseError(path + ": vertex element lacks x, y or z");
   }
+  // Every vertex takes at least this many bytes (binary: the property sizes; ASCII: one
+  // character and one separator per value), so a count the input limit cannot hold is an
+  // error before anything is allocated.
+  long min_vertex_bytes = 0;
+  for (const Property& prop : vertex_props) {
+    min_vertex_bytes += format == Format::kAscii ? 2 : prop.bytes;
+  }
+  if (num_vertices > static_cast<long>(kMaxInputBytes) / std::max(1L, min_vertex_bytes)) {
+    return Status::ParseError(path + ": PLY header declares " + std::to_string(num_vertices) +
+                              " vertices, more than a file within the " +
+                              std::to_string(kMaxInputBytes) + "-byte limit can hold");
+  }
   std::vector<MapPoint> points;
-  points.reserve(static_cast<size_t>(std::min<long>(num_vertices, 1L << 24)));
+  points.reserve(static_cast<size_t>(std::min<long>(num_vertices, 1L << 16)));
   for (long v = 0; v < num_vertices; ++v) {
     MapPoint p;
     p.id = static_cast<std::uint64_t>(v);
     if (format == Format::kAscii) {
       if (!next_line()) {
+        VANTAGE_RETURN_IF_ERROR(read_error);
         return Status::ParseError(Where(path, line_no) + "file ends after " + std::to_string(v) +
                                   " of " + std::to_string(num_vertices) + " vertices");
       }
@@ -231,8 +264,9 @@ StatusOr<std::vector<MapPoint>> ReadPointPly(const std::string& path) {
       for (int k = 0; k < 3; ++k) {
         if (!ParseDouble(f[static_cast<size_t>(xyz[k])], &p.position[k]) ||
             !std::isfinite(p.position[k])) {
-          return Status::ParseError(Where(path, line_no) + "coordinate '" +
-                                    f[static_cast<size_t>(xyz[k])] + "' is not a finite number");
+          return Status::ParseError(Where(path, line_no) + "coordinate " +
+                                    QuoteField(f[static_cast<size_t>(xyz[k])]) +
+                                    " is not a finite number");
         }
       }
     } else {
@@ -240,7 +274,7 @@ StatusOr<std::vector<MapPoint>> ReadPointPly(const std::string& path) {
                     "binary PLY reading assumes a little-endian host");
       for (size_t i = 0; i < vertex_props.size(); ++i) {
         char buf[8];
-        if (!in.read(buf, vertex_props[i].bytes)) {
+        if (!reader.ReadBytes(buf, static_cast<std::size_t>(vertex_props[i].bytes)).ok()) {
           return Status::ParseError(path + ": binary vertex " + std::to_string(v) +
                                     " is truncated (file ends after " + std::to_string(v) + " of " +
                                     std::to_string(num_vertices) + " vertices)");
@@ -264,6 +298,31 @@ StatusOr<std::vector<MapPoint>> ReadPointPly(const std::string& path) {
     points.push_back(p);
   }
   return points;
+}
+
+}  // namespace
+
+StatusOr<std::vector<MapPoint>> ReadPointCsv(std::istream& in, const std::string& name) {
+  BoundedLineReader reader(in, name);
+  return ReadPointCsvFrom(reader);
+}
+
+StatusOr<std::vector<MapPoint>> ReadPointPly(std::istream& in, const std::string& name) {
+  BoundedLineReader reader(in, name);
+  return ReadPointPlyFrom(reader);
+}
+
+StatusOr<std::vector<MapPoint>> ReadPointCsv(const std::string& path) {
+  StatusOr<BoundedLineReader> reader = BoundedLineReader::Open(path, "point file");
+  if (!reader.ok()) return reader.status();
+  return ReadPointCsvFrom(*reader);
+}
+
+StatusOr<std::vector<MapPoint>> ReadPointPly(const std::string& path) {
+  StatusOr<BoundedLineReader> reader =
+      BoundedLineReader::Open(path, "point file", InputLimits{}, /*binary=*/true);
+  if (!reader.ok()) return reader.status();
+  return ReadPointPlyFrom(*reader);
 }
 
 StatusOr<std::vector<MapPoint>> ReadPointFile(const std::string& path) {

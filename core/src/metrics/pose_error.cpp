@@ -157,6 +157,14 @@ StatusOr<PoseErrorResult> ComputeApe(const StampedTrajectory& ref, const Stamped
       result.errors[i] = PoseErrorOf(ref.poses[i].inverse() * est.poses[i], relation);
     }
   }
+  for (std::size_t i = 0; i < result.errors.size(); ++i) {
+    if (!std::isfinite(result.errors[i])) {
+      return Status::NumericalFailure(
+          "APE: the error of pose pair " + std::to_string(i) + " (reference " + ref.Location(i) +
+          ", estimate " + est.Location(i) +
+          ") is not finite: the coordinates are too large for double arithmetic");
+    }
+  }
   StatusOr<ErrorStatistics> stats = ComputeStatistics(result.errors);
   if (!stats.ok()) return Status::NumericalFailure("APE: " + stats.status().message());
   result.stats = *stats;
@@ -247,6 +255,16 @@ StatusOr<PoseErrorResult> ComputeRpe(const StampedTrajectory& ref, const Stamped
     const Eigen::Isometry3d q = ref.poses[i].inverse() * ref.poses[j];
     const Eigen::Isometry3d p = est.poses[i].inverse() * est.poses[j];
     result.errors.push_back(PoseErrorOf(q.inverse() * p, options.relation));
+  }
+  for (std::size_t k = 0; k < result.errors.size(); ++k) {
+    if (!std::isfinite(result.errors[k])) {
+      const auto [i, j] = result.pairs[k];
+      return Status::NumericalFailure(
+          "RPE: the error of pose pair (" + std::to_string(i) + ", " + std::to_string(j) +
+          ") (reference " + ref.Location(i) + " and " + ref.Location(j) + ", estimate " +
+          est.Location(i) + " and " + est.Location(j) +
+          ") is not finite: the coordinates are too large for double arithmetic");
+    }
   }
   StatusOr<ErrorStatistics> stats = ComputeStatistics(result.errors);
   if (!stats.ok()) return Status::NumericalFailure("RPE: " + stats.status().message());

@@ -11,12 +11,23 @@ StampedTrajectory StampedTrajectory::Subset(const std::vector<std::size_t>& indi
   StampedTrajectory out;
   out.poses.reserve(indices.size());
   if (IsStamped()) out.timestamps.reserve(indices.size());
+  const bool has_lines = source_lines.size() == poses.size();
+  out.source = source;
+  if (has_lines) out.source_lines.reserve(indices.size());
   for (const std::size_t i : indices) {
     assert(i < poses.size());
     out.poses.push_back(poses[i]);
     if (IsStamped()) out.timestamps.push_back(timestamps[i]);
+    if (has_lines) out.source_lines.push_back(source_lines[i]);
   }
   return out;
+}
+
+std::string StampedTrajectory::Location(std::size_t i) const {
+  if (!source.empty() && i < source_lines.size()) {
+    return source + ":" + std::to_string(source_lines[i]);
+  }
+  return "pose " + std::to_string(i);
 }
 
 Status StampedTrajectory::Validate() const {

@@ -1,6 +1,8 @@
 #include "vantage/metrics/trajectory_io.h"
 
+#include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -10,6 +12,7 @@
 #include <system_error>
 #include <vector>
 
+#include "vantage/io/bounded_input.h"
 #include "vantage/metrics/trajectory.h"
 
 namespace vantage {
@@ -23,24 +26,10 @@ constexpr std::size_t kEurocPoseFields = 8;  // t_ns px py pz qw qx qy qz (then 
 // we reject them instead.
 constexpr double kMinQuaternionSquaredNorm = 4.0 * std::numeric_limits<double>::epsilon();
 constexpr double kNanosecondsPerSecond = 1e9;
+constexpr double kMaxAbsTrajectoryValue = 1e100;
 
 std::string Where(const std::string& path, std::size_t line) {
   return path + ":" + std::to_string(line) + ": ";
-}
-
-StatusOr<std::string> ReadFileContents(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
-    return Status::NotFound(path + ": no such file");
-  }
-  if (std::filesystem::is_directory(path, ec)) {
-    return Status::IoError(path + ": is a directory, not a trajectory file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::IoError(path + ": cannot open for reading");
-  std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return Status::IoError(path + ": read error");
-  return content;
 }
 
 bool IsBlank(char c) {
@@ -91,18 +80,18 @@ struct NumericRow {
   std::vector<double> values;
 };
 
-// Parses every data line (not blank, not starting with '#') into finite doubles.
-StatusOr<std::vector<NumericRow>> ParseNumericRows(const std::string& path,
-                                                   const std::string& content, char separator) {
+// Parses every data line (not blank, not starting with '#') into finite doubles, streaming
+// through the bounded reader (line length and total size limits).
+StatusOr<std::vector<NumericRow>> ParseNumericRows(BoundedLineReader& reader, char separator) {
+  const std::string& path = reader.name();
   std::vector<NumericRow> rows;
-  std::size_t line_number = 0;
-  std::size_t pos = 0;
-  while (pos < content.size()) {
-    std::size_t eol = content.find('\n', pos);
-    if (eol == std::string::npos) eol = content.size();
-    const std::string_view line = Trim(std::string_view(content).substr(pos, eol - pos));
-    pos = eol + 1;
-    ++line_number;
+  std::string raw;
+  while (true) {
+    StatusOr<bool> got = reader.Next(&raw);
+    if (!got.ok()) return got.status();
+    if (!*got) break;
+    const std::size_t line_number = reader.line_number();
+    const std::string_view line = Trim(raw);
     if (line.empty() || line.front() == '#') continue;
     NumericRow row;
     row.line = line_number;
@@ -111,17 +100,33 @@ StatusOr<std::vector<NumericRow>> ParseNumericRows(const std::string& path,
     for (std::size_t f = 0; f < fields.size(); ++f) {
       if (!ParseDouble(fields[f], &row.values[f])) {
         return Status::ParseError(Where(path, line_number) + "field " + std::to_string(f + 1) +
-                                  " ('" + std::string(fields[f]) + "') is not a number");
+                                  " (" + QuoteField(fields[f]) + ") is not a number");
       }
       if (!std::isfinite(row.values[f])) {
         return Status::ParseError(Where(path, line_number) + "field " + std::to_string(f + 1) +
-                                  " ('" + std::string(fields[f]) + "') is not finite");
+                                  " (" + QuoteField(fields[f]) + ") is not finite");
       }
     }
     rows.push_back(std::move(row));
   }
   if (rows.empty()) return Status::ParseError(path + ": no poses (no data lines)");
   return rows;
+}
+
+// Stamps, positions and matrix entries beyond this magnitude are rejected: their squares (in
+// alignment, distances, statistics) would overflow a double. Quaternion components are exempt
+// (they are normalised scale-free).
+Status CheckMagnitude(const std::string& path, const NumericRow& row, std::size_t first,
+                      std::size_t last) {
+  for (std::size_t f = first; f <= last && f < row.values.size(); ++f) {
+    if (std::abs(row.values[f]) > kMaxAbsTrajectoryValue) {
+      char buffer[32];
+      std::snprintf(buffer, sizeof(buffer), "%g", row.values[f]);
+      return Status::ParseError(Where(path, row.line) + "field " + std::to_string(f + 1) + " (" +
+                                buffer + ") is larger in magnitude than the supported 1e100");
+    }
+  }
+  return Status::Ok();
 }
 
 Status CheckFieldCount(const std::string& path, const NumericRow& row, std::size_t expected,
@@ -131,27 +136,35 @@ Status CheckFieldCount(const std::string& path, const NumericRow& row, std::size
                             " values (" + layout + "), got " + std::to_string(row.values.size()));
 }
 
-// evo normalises quaternions (transformations.quaternion_matrix); w, x, y, z as read.
+// evo normalises quaternions (transformations.quaternion_matrix); w, x, y, z as read. The
+// components are first divided by the largest magnitude, so that ‖q‖² cannot overflow (a
+// component above ~1e154) or underflow: q/‖q‖ is then exact for any finite q.
 StatusOr<Eigen::Matrix3d> RotationFromQuaternion(const std::string& path, std::size_t line,
                                                  double w, double x, double y, double z) {
+  const double largest = std::max({std::abs(w), std::abs(x), std::abs(y), std::abs(z)});
   Eigen::Quaterniond q(w, x, y, z);
-  const double squared_norm = q.squaredNorm();
-  if (!(squared_norm >= kMinQuaternionSquaredNorm)) {
+  if (largest > 0.0) q.coeffs() /= largest;
+  const double scaled_norm = q.norm();  // in [1, 2] unless q = 0
+  // ‖q‖² = (largest · scaled_norm)², compared without forming it.
+  const double min_norm = std::sqrt(kMinQuaternionSquaredNorm);
+  if (!(largest > 0.0) || largest < min_norm / scaled_norm) {
     return Status::ParseError(Where(path, line) +
                               "quaternion has (near) zero norm and cannot be normalised");
   }
-  q.coeffs() /= std::sqrt(squared_norm);
+  q.coeffs() /= scaled_norm;
   return q.toRotationMatrix();
 }
 
-StatusOr<StampedTrajectory> ParseTum(const std::string& path, const std::string& content) {
-  StatusOr<std::vector<NumericRow>> rows = ParseNumericRows(path, content, ' ');
+StatusOr<StampedTrajectory> ParseTum(BoundedLineReader& reader) {
+  const std::string& path = reader.name();
+  StatusOr<std::vector<NumericRow>> rows = ParseNumericRows(reader, ' ');
   if (!rows.ok()) return rows.status();
   StampedTrajectory traj;
   traj.timestamps.reserve(rows->size());
   traj.poses.reserve(rows->size());
   for (const NumericRow& row : *rows) {
     VANTAGE_RETURN_IF_ERROR(CheckFieldCount(path, row, kTumFields, "t tx ty tz qx qy qz qw"));
+    VANTAGE_RETURN_IF_ERROR(CheckMagnitude(path, row, 0, 3));
     const std::vector<double>& v = row.values;
     StatusOr<Eigen::Matrix3d> rotation =
         RotationFromQuaternion(path, row.line, v[7], v[4], v[5], v[6]);
@@ -161,30 +174,37 @@ StatusOr<StampedTrajectory> ParseTum(const std::string& path, const std::string&
     pose.translation() << v[1], v[2], v[3];
     traj.timestamps.push_back(v[0]);
     traj.poses.push_back(pose);
+    traj.source_lines.push_back(row.line);
   }
+  traj.source = path;
   return traj;
 }
 
-StatusOr<StampedTrajectory> ParseKitti(const std::string& path, const std::string& content) {
-  StatusOr<std::vector<NumericRow>> rows = ParseNumericRows(path, content, ' ');
+StatusOr<StampedTrajectory> ParseKitti(BoundedLineReader& reader) {
+  const std::string& path = reader.name();
+  StatusOr<std::vector<NumericRow>> rows = ParseNumericRows(reader, ' ');
   if (!rows.ok()) return rows.status();
   StampedTrajectory traj;
   traj.poses.reserve(rows->size());
   for (const NumericRow& row : *rows) {
     VANTAGE_RETURN_IF_ERROR(
         CheckFieldCount(path, row, kKittiFields, "3x4 matrix [R | t], row by row"));
+    VANTAGE_RETURN_IF_ERROR(CheckMagnitude(path, row, 0, kKittiFields - 1));
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 4; ++c)
         pose.matrix()(r, c) = row.values[static_cast<std::size_t>(4 * r + c)];
     }
     traj.poses.push_back(pose);
+    traj.source_lines.push_back(row.line);
   }
+  traj.source = path;
   return traj;
 }
 
-StatusOr<StampedTrajectory> ParseEuroc(const std::string& path, const std::string& content) {
-  StatusOr<std::vector<NumericRow>> rows = ParseNumericRows(path, content, ',');
+StatusOr<StampedTrajectory> ParseEuroc(BoundedLineReader& reader) {
+  const std::string& path = reader.name();
+  StatusOr<std::vector<NumericRow>> rows = ParseNumericRows(reader, ',');
   if (!rows.ok()) return rows.status();
   const NumericRow& first = rows->front();
   if (first.values.size() < kEurocPoseFields) {
@@ -203,6 +223,7 @@ StatusOr<StampedTrajectory> ParseEuroc(const std::string& path, const std::strin
           " values like the first data row (line " + std::to_string(first.line) + "), got " +
           std::to_string(row.values.size()));
     }
+    VANTAGE_RETURN_IF_ERROR(CheckMagnitude(path, row, 0, 3));
     const std::vector<double>& v = row.values;
     StatusOr<Eigen::Matrix3d> rotation =
         RotationFromQuaternion(path, row.line, v[4], v[5], v[6], v[7]);
@@ -213,7 +234,9 @@ StatusOr<StampedTrajectory> ParseEuroc(const std::string& path, const std::strin
     // As evo: the nanosecond integer is read as a double, then divided.
     traj.timestamps.push_back(v[0] / kNanosecondsPerSecond);
     traj.poses.push_back(pose);
+    traj.source_lines.push_back(row.line);
   }
+  traj.source = path;
   return traj;
 }
 
@@ -267,34 +290,39 @@ const char* TrajectoryFormatName(TrajectoryFormat format) {
   return "unknown";
 }
 
-StatusOr<StampedTrajectory> ReadTumTrajectory(const std::string& path) {
-  StatusOr<std::string> content = ReadFileContents(path);
-  if (!content.ok()) return content.status();
-  return ParseTum(path, *content);
-}
-
-StatusOr<StampedTrajectory> ReadKittiPoses(const std::string& path) {
-  StatusOr<std::string> content = ReadFileContents(path);
-  if (!content.ok()) return content.status();
-  return ParseKitti(path, *content);
-}
-
-StatusOr<StampedTrajectory> ReadEurocCsv(const std::string& path) {
-  StatusOr<std::string> content = ReadFileContents(path);
-  if (!content.ok()) return content.status();
-  return ParseEuroc(path, *content);
+StatusOr<StampedTrajectory> ReadTrajectory(std::istream& in, const std::string& name,
+                                           TrajectoryFormat format) {
+  BoundedLineReader reader(in, name);
+  switch (format) {
+    case TrajectoryFormat::kTum:
+      return ParseTum(reader);
+    case TrajectoryFormat::kKitti:
+      return ParseKitti(reader);
+    case TrajectoryFormat::kEuroc:
+      return ParseEuroc(reader);
+  }
+  return Status::InvalidArgument("unknown trajectory format");
 }
 
 StatusOr<StampedTrajectory> ReadTrajectory(const std::string& path, TrajectoryFormat format) {
-  switch (format) {
-    case TrajectoryFormat::kTum:
-      return ReadTumTrajectory(path);
-    case TrajectoryFormat::kKitti:
-      return ReadKittiPoses(path);
-    case TrajectoryFormat::kEuroc:
-      return ReadEurocCsv(path);
-  }
-  return Status::InvalidArgument("unknown trajectory format");
+  StatusOr<BoundedLineReader> reader =
+      BoundedLineReader::Open(path, "trajectory file", InputLimits{}, /*binary=*/true);
+  if (!reader.ok()) return reader.status();
+  StatusOr<StampedTrajectory> traj = ReadTrajectory(reader->stream(), path, format);
+  if (traj.ok() && reader->stream().bad()) return Status::IoError(path + ": read error");
+  return traj;
+}
+
+StatusOr<StampedTrajectory> ReadTumTrajectory(const std::string& path) {
+  return ReadTrajectory(path, TrajectoryFormat::kTum);
+}
+
+StatusOr<StampedTrajectory> ReadKittiPoses(const std::string& path) {
+  return ReadTrajectory(path, TrajectoryFormat::kKitti);
+}
+
+StatusOr<StampedTrajectory> ReadEurocCsv(const std::string& path) {
+  return ReadTrajectory(path, TrajectoryFormat::kEuroc);
 }
 
 Status WriteTumTrajectory(const std::string& path, const StampedTrajectory& trajectory) {

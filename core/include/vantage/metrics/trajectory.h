@@ -16,6 +16,7 @@
 
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "vantage/common/status.h"
@@ -27,6 +28,10 @@ struct StampedTrajectory {
   // (evo accepts duplicates, e.g. in the TUM fr2/desk ground truth).
   std::vector<double> timestamps;
   std::vector<Eigen::Isometry3d> poses;
+  // Where the poses came from, for error messages: the file and, per pose, its 1-based line
+  // (filled by the readers; empty for trajectories built in code). Carried by Subset.
+  std::string source;
+  std::vector<std::size_t> source_lines;
 
   std::size_t size() const { return poses.size(); }
   bool empty() const { return poses.empty(); }
@@ -34,6 +39,9 @@ struct StampedTrajectory {
 
   // Position of pose i (the translation column).
   Eigen::Vector3d position(std::size_t i) const { return poses[i].translation(); }
+
+  // "file:line" of pose i when known, else "pose i".
+  std::string Location(std::size_t i) const;
 
   // Keeps only the poses (and stamps) at `indices`, in that order; indices may repeat.
   // Every index must be < size() (checked by assert; callers pass association results).

@@ -15,6 +15,14 @@
 //    seconds are evo's (≈ 0.24 µs resolution at 2014 epochs).
 //  * Non-finite values (nan, inf) are rejected. Blank lines are skipped. Duplicate or unsorted
 //    stamps are kept (evo keeps them; association handles them).
+//  * Quaternions are divided by their largest component before normalisation, so any finite
+//    quaternion (even with components near 1e308, whose ‖q‖² overflows) gives its rotation.
+//  * Stamps, positions and KITTI matrix entries with |value| > 1e100 are rejected (file:line):
+//    their squares in alignment and statistics would overflow.
+//  * Input is streamed through vantage/io/bounded_input.h: a line may hold at most 1 MiB and a
+//    file at most 256 MiB (kMaxLineBytes, kMaxInputBytes); fields quoted in messages are cut.
+//  * Every pose remembers its file and line (StampedTrajectory::source, source_lines), so
+//    later errors (a non-finite APE error) name file:line.
 //  * Every malformed line is a kParseError whose message is "path:line: what"; a missing or
 //    unreadable file is kNotFound / kIoError naming the path.
 //
@@ -26,6 +34,7 @@
 //   StatusOr<StampedTrajectory> gt = ReadTrajectory("gt.csv", TrajectoryFormat::kEuroc);
 //   if (!gt.ok()) { std::cerr << gt.status().message() << "\n"; return 1; }
 
+#include <istream>
 #include <string>
 #include <string_view>
 
@@ -44,6 +53,9 @@ StatusOr<StampedTrajectory> ReadTumTrajectory(const std::string& path);
 StatusOr<StampedTrajectory> ReadKittiPoses(const std::string& path);
 StatusOr<StampedTrajectory> ReadEurocCsv(const std::string& path);
 StatusOr<StampedTrajectory> ReadTrajectory(const std::string& path, TrajectoryFormat format);
+// The same from a stream (fuzzers, tests); `name` stands for the path in messages.
+StatusOr<StampedTrajectory> ReadTrajectory(std::istream& in, const std::string& name,
+                                           TrajectoryFormat format);
 
 // Writers require a valid trajectory; TUM and EuRoC also require stamps.
 Status WriteTumTrajectory(const std::string& path, const StampedTrajectory& trajectory);
