@@ -174,8 +174,10 @@ StatusOr<PoseErrorResult> ComputeApe(const StampedTrajectory& ref, const Stamped
 StatusOr<DeltaUnit> ParseDeltaUnit(std::string_view name) {
   if (name == "f" || name == "frames") return DeltaUnit::kFrames;
   if (name == "m" || name == "meters") return DeltaUnit::kMeters;
+  if (name == "d" || name == "degrees") return DeltaUnit::kDegrees;
+  if (name == "r" || name == "radians") return DeltaUnit::kRadians;
   return Status::InvalidArgument("unknown delta unit '" + std::string(name) +
-                                 "' (expected f or m)");
+                                 "' (expected f, m, d or r)");
 }
 
 const char* DeltaUnitName(DeltaUnit unit) {
@@ -184,6 +186,10 @@ const char* DeltaUnitName(DeltaUnit unit) {
       return "frames";
     case DeltaUnit::kMeters:
       return "m";
+    case DeltaUnit::kDegrees:
+      return "deg";
+    case DeltaUnit::kRadians:
+      return "rad";
   }
   return "unknown";
 }
@@ -206,20 +212,83 @@ bool RpeOptions::IsValid(std::string* error) const {
     if (error) *error = "delta must be > 0 for delta unit m (got " + Format(delta) + ")";
     return false;
   }
+  // Angle-axis angles lie in [0, π] (evo: "delta angle must be within [0, pi]").
+  if (delta_unit == DeltaUnit::kDegrees && !(delta >= 0.0 && delta <= 180.0)) {
+    if (error) *error = "delta must be in [0, 180] for delta unit d (got " + Format(delta) + ")";
+    return false;
+  }
+  if (delta_unit == DeltaUnit::kRadians && !(delta >= 0.0 && delta <= std::numbers::pi)) {
+    if (error) *error = "delta must be in [0, pi] for delta unit r (got " + Format(delta) + ")";
+    return false;
+  }
+  if (!std::isfinite(rel_delta_tol) || rel_delta_tol < 0.0) {
+    if (error) *error = "rel_delta_tol must be finite and >= 0 (got " + Format(rel_delta_tol) + ")";
+    return false;
+  }
   return true;
 }
 
-std::vector<IndexPair> PairsByIndex(std::size_t num_poses, std::size_t delta) {
+std::vector<IndexPair> PairsByIndex(std::size_t num_poses, std::size_t delta, bool all_pairs) {
   std::vector<IndexPair> pairs;
   if (delta == 0) return pairs;
-  for (std::size_t i = 0; i + delta < num_poses; i += delta) pairs.emplace_back(i, i + delta);
+  if (all_pairs) {
+    for (std::size_t i = 0; i + delta < num_poses && i + delta > i; ++i) {
+      pairs.emplace_back(i, i + delta);
+    }
+    return pairs;
+  }
+  for (std::size_t i = 0; i + delta < num_poses && i + delta > i; i += delta) {
+    pairs.emplace_back(i, i + delta);
+  }
   return pairs;
 }
 
-std::vector<IndexPair> PairsByPath(const StampedTrajectory& trajectory, double delta) {
+std::vector<IndexPair> PairsByPath(const StampedTrajectory& trajectory, double delta, double tol,
+                                   bool all_pairs) {
+  const std::size_t n = trajectory.size();
+  std::vector<IndexPair> pairs;
+  if (all_pairs) {
+    // evo: distances = geometry.accumulated_distances(positions) (cumulative sum).
+    std::vector<double> s(n, 0.0);
+    for (std::size_t k = 1; k < n; ++k) {
+      s[k] = s[k - 1] +
+             (trajectory.poses[k].translation() - trajectory.poses[k - 1].translation()).norm();
+    }
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      // f(j) = |(s_j − s_i) − delta| for j > i, as evo computes it. s_j − s_i is
+      // non-decreasing in j, so f falls until k, the first j where (s_j − s_i) − delta ≥ 0,
+      // and rises from k on: np.argmin's first minimiser is k or the first j < k with
+      // f(j) = f(k − 1) (ties go to the lower index). O(n log n) instead of evo's O(n²).
+      auto f = [&](std::size_t j) { return std::abs((s[j] - s[i]) - delta); };
+      const auto first_at_or_above = std::partition_point(
+          s.begin() + static_cast<std::ptrdiff_t>(i + 1), s.end(),
+          [&](double sj) { return (sj - s[i]) - delta < 0.0; });
+      const std::size_t k = static_cast<std::size_t>(first_at_or_above - s.begin());
+      std::size_t best = k;
+      if (k > i + 1) {
+        // On the falling side f is non-increasing: the first j in (i, k) with f(j) = f(k − 1).
+        const double f_low = f(k - 1);
+        std::size_t lo = i + 1;
+        std::size_t hi = k - 1;
+        while (lo < hi) {  // first j in [lo, hi] with f(j) <= f_low
+          const std::size_t mid = lo + (hi - lo) / 2;
+          if (f(mid) > f_low) {
+            lo = mid + 1;
+          } else {
+            hi = mid;
+          }
+        }
+        if (k == n || f(lo) <= f(k)) best = lo;
+      }
+      if (best >= n) continue;
+      if (f(best) > tol) continue;
+      pairs.emplace_back(i, best);
+    }
+    return pairs;
+  }
   std::vector<std::size_t> ids;
   double current_path = 0.0;
-  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     if (i > 0) {
       current_path +=
           (trajectory.poses[i].translation() - trajectory.poses[i - 1].translation()).norm();
@@ -229,9 +298,58 @@ std::vector<IndexPair> PairsByPath(const StampedTrajectory& trajectory, double d
       current_path = 0.0;
     }
   }
-  std::vector<IndexPair> pairs;
   for (std::size_t k = 0; k + 1 < ids.size(); ++k) pairs.emplace_back(ids[k], ids[k + 1]);
   return pairs;
+}
+
+std::vector<IndexPair> PairsByAngle(const StampedTrajectory& trajectory, double delta_rad,
+                                    double tol_rad, bool all_pairs) {
+  const std::size_t n = trajectory.size();
+  std::vector<IndexPair> pairs;
+  auto angle = [&](std::size_t i, std::size_t j) {
+    // evo: lie.relative_so3(r1, r2) = r1ᵀ r2, angle of its rotation vector.
+    return RotationAngle(trajectory.poses[i].linear().transpose() * trajectory.poses[j].linear());
+  };
+  if (all_pairs) {
+    const double lower = delta_rad - tol_rad;
+    const double upper = delta_rad + tol_rad;
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const double a = angle(i, j);
+        if (lower <= a && a <= upper) pairs.emplace_back(i, j);
+      }
+    }
+    return pairs;
+  }
+  double accumulated = 0.0;
+  std::size_t start = 0;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    accumulated += angle(k, k + 1);
+    if (accumulated >= delta_rad) {
+      pairs.emplace_back(start, k + 1);
+      accumulated = 0.0;
+      start = k + 1;
+    }
+  }
+  return pairs;
+}
+
+std::vector<IndexPair> RpePairs(const StampedTrajectory& trajectory, const RpeOptions& options) {
+  const double tol = options.delta * options.rel_delta_tol;
+  switch (options.delta_unit) {
+    case DeltaUnit::kFrames:
+      return PairsByIndex(trajectory.size(), static_cast<std::size_t>(options.delta),
+                          options.all_pairs);
+    case DeltaUnit::kMeters:
+      return PairsByPath(trajectory, options.delta, tol, options.all_pairs);
+    case DeltaUnit::kDegrees:
+      // np.deg2rad(x) = x · (π / 180).
+      return PairsByAngle(trajectory, options.delta * (std::numbers::pi / 180.0),
+                          tol * (std::numbers::pi / 180.0), options.all_pairs);
+    case DeltaUnit::kRadians:
+      return PairsByAngle(trajectory, options.delta, tol, options.all_pairs);
+  }
+  return {};
 }
 
 StatusOr<PoseErrorResult> ComputeRpe(const StampedTrajectory& ref, const StampedTrajectory& est,
@@ -240,9 +358,7 @@ StatusOr<PoseErrorResult> ComputeRpe(const StampedTrajectory& ref, const Stamped
   if (!options.IsValid(&error)) return Status::InvalidArgument("RPE: " + error);
   VANTAGE_RETURN_IF_ERROR(CheckAssociated(ref, est, "RPE"));
   PoseErrorResult result;
-  result.pairs = options.delta_unit == DeltaUnit::kFrames
-                     ? PairsByIndex(est.size(), static_cast<std::size_t>(options.delta))
-                     : PairsByPath(est, options.delta);
+  result.pairs = RpePairs(est, options);
   if (result.pairs.empty()) {
     return Status::FailedPrecondition("RPE: delta = " + Format(options.delta) + " (" +
                                       DeltaUnitName(options.delta_unit) +

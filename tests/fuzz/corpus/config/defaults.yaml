@@ -1,0 +1,99 @@
+# vantage defaults: the schema of every configuration. Later layers (scenario, planner and
+# sweep files, --set key=value) may change these values, never add keys. Values are the
+# paper's Table I (Wang et al., TMECH 2023) unless a comment says otherwise; docs/configs.md
+# explains every key.
+
+experiment:
+  scenario: sim2        # world: configs/worlds/<name>.yaml (embedded) or a world file path
+  offset: 0.0           # trajectory offset Δ [m] from the world's baseline (Sim1: ±0.6, ±0.3, 0)
+  planners: [pas, usv, mst, rsdt, iglov]  # planners `vantage run` compares (Sec. V-C)
+  seeds: 2              # runs per planner in `vantage run` (seeds 0..N-1); --seeds for more
+  max_time: 0.0         # stop a run after this simulated time [s]; 0 = the whole trajectory
+  planning_rate: 5.0    # planner cycles per second [Hz] (not in the paper; 3 camera frames)
+  ape_alignment: se3    # APE alignment of estimate to ground truth: none | se3 | sim3 (evo -a)
+
+robot:
+  speed: 1.0                  # [m/s] (100 m in ~100 s as in the paper's runs)
+  vibration_amplitude: 0.005  # base angular vibration amplitude [rad] (not in the paper)
+
+camera:
+  width: 640                  # image width [px] (Table I)
+  height: 480                 # image height [px] (Table I)
+  fov_h_deg: 69.0             # horizontal field of view [deg] (Table I)
+  fov_v_deg: 42.0             # vertical field of view [deg] (Table I)
+  max_range: 10.0             # maximum sensor range [m] (Table I)
+  rate: 15.0                  # frame rate [Hz] (a typical RGB-D rate; not in the paper)
+  max_features: 1000          # features per frame (ORB-SLAM2's default nFeatures)
+  pixel_noise_variance: 0.25  # δp² [px²] (Sec. V-B)
+  depth_noise_coefficient: 1.425e-3  # σ_z = c·z² [1/m] (Sec. V-B: 1.425e-6 z², mm)
+  wrong_association_fraction: 0.01   # fraction of features matched to a wrong landmark
+  exposure_time: 0.005        # [s], sets motion blur (docs/simulation.md)
+  detection_repeatability: 0.8  # correlation of a landmark's detection across frames
+
+gimbal:
+  stabilize_pitch: true       # pitch held against base swing (Sec. IV-D, last paragraph)
+  max_rate: 2.0               # joint rate limit [rad/s], both axes
+  max_accel: 8.0              # joint acceleration limit [rad/s²], both axes
+  initial_pitch_deg: 11.5     # initial depression of the optical axis [deg]
+
+slam:
+  min_inliers: 30             # tracking is lost below this many inliers (issue default)
+  ba_window_size: 5           # keyframes in the local bundle adjustment
+  pixel_sigma: 0.5            # pixel noise the estimator assumes [px] (√δp², Sec. V-B)
+  depth_sigma_coefficient: 1.425e-3  # depth noise it assumes: σ_z = c·z² [1/m] (Sec. V-B)
+
+map:
+  resolution: 0.4             # voxel edge length [m] (Table I)
+  criterion: trace            # Fisher criterion: trace (T-opt, the paper) | logdet | mineig
+
+planner:
+  name: iglov                 # pas | usv | mst | rsdt | iglov (one run's planner)
+
+solver:
+  name: gd                    # IGLOV horizon solver: see `docs/solvers.md` for all names
+
+sampling:
+  p_min: 2.0                  # radius of the innermost sample circle P_min [m] (Table I)
+  delta_d: 0.4                # radial distance between circles Δd [m] (Table I)
+  n_ap: 10                    # anchor points N_AP: circles i = 0..N_AP (Table I)
+  n_sp: 18                    # samples per circle N_SP (N_SP+1 points) (Table I)
+  delta_theta_deg: 20.0       # angle between samples Δθ [deg] (Table I)
+
+gain:
+  d_n: 0.8                    # neighbourhood radius d_n of Eq. 12 [m] (not in the paper: 2 voxels)
+  motion_penalty: 1.0         # κ in λ_d = κ·(Σ I)/π (Eq. 11; κ = 1 is the paper's λ_d)
+  normalization: max          # gain normalisation: none | max (divide by the largest Σ I)
+  layer: weighted             # map layer summed by the gain: fisher (I^F) | distribution (I^D) | weighted (I = I^D·I^F, Eq. 9; Fig. 7)
+
+polynomial:
+  degree: 6                   # polynomial degree n per circle (Table I)
+  fit: qr                     # qr (scaled Vandermonde, stable) | normal (Eq. 16 as written)
+  best_point: gradient        # gradient (the paper: ascent from the best sample) | exact
+  best_point_window: 100.0    # search +-this many delta_theta around each circle's best sample (>= n_sp: all, the paper; 1: see docs)
+  best_circle: polynomial     # polynomial (largest fitted value, the paper) | sample (circle of the best sample)
+
+horizon:
+  length: 6                   # receding-horizon steps L (Table I)
+  lambda_info: 1.0            # weight of the information term λ_info (Table I)
+  lambda_smo: 0.12            # weight of the smoothness term λ_smo (Table I)
+  variables: angle            # angle (on the fixed circle) | angle-radius (interpolated circles)
+  constrain_gimbal: false     # add gimbal yaw/pitch limit constraints to the horizon problem
+  max_angle_change_deg: 0.0   # max change of a point's angle per step [deg]; 0 = unlimited
+
+usv:
+  num_yaws: 10                # yaws sampled uniformly in [-π, π) (Sec. V-C)
+
+mst:
+  num_samples: 500            # random landing points per cycle (Sec. V-C)
+  max_distance: 5.0           # sampling radius [m] (Sec. V-C)
+
+regression:                   # `vantage regression-eval` (Fig. 9; docs/evaluations.md)
+  distances: [10, 30, 50, 70, 90]   # locations E1..E5: distance travelled along the path [m]
+  degrees: [2, 4, 6, 8]       # polynomial degrees n to fit
+  intervals_deg: [11.46, 20, 30]    # sample intervals Δθ [deg] (11.46° = 0.2 rad, the paper's)
+  circles: middle             # sample circles evaluated: middle (i = N_AP/2) | all
+  dense_step: 0.01            # dense gain sampling step [rad] (the paper's ground truth: 0.01)
+
+map_eval:                     # `vantage map-eval` (Fig. 7; docs/evaluations.md)
+  planner: rsdt               # planner of every run (the paper's "regular sampling")
+  layers: [fisher, distribution, weighted]  # values of gain.layer compared
