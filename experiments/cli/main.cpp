@@ -1,5 +1,7 @@
 // vantage: command-line entry point. Subcommands are defined in cli/*_command.cpp.
+#include <exception>
 #include <iostream>
+#include <new>
 
 #include "commands.h"
 #include "vantage/experiments/provenance.h"
@@ -34,10 +36,29 @@ int main(int argc, char** argv) {
   vantage::cli::RegisterRegressionEvalCommand(app, exit_code);
   vantage::cli::RegisterMapEvalCommand(app, exit_code);
   vantage::cli::RegisterExportCommand(app, exit_code);
+  // The one top-level handler: nothing escapes uncaught (an uncaught exception aborts with
+  // exit 134 and no message). Commands report expected errors themselves; this is the net.
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "vantage: error: out of memory (the input or the requested sizes are too "
+                 "large for this machine)\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "vantage: error: unexpected exception: " << e.what() << "\n";
+    return 3;
+  } catch (...) {
+    std::cerr << "vantage: error: unexpected exception of unknown type\n";
+    return 3;
+  }
+  // Results that cannot be written are lost results: a full disk or a closed pipe on stdout
+  // is an error (e.g. `vantage ape ... > /dev/full`).
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "vantage: error: cannot write the output to standard output\n";
+    return exit_code.value != 0 ? exit_code.value : 1;
   }
   return exit_code.value;
 }

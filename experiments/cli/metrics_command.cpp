@@ -3,11 +3,13 @@
 //   vantage ape tum gt.txt est.txt -a            # APE, SE(3) Umeyama alignment
 //   vantage ape euroc data.csv est.tum -a -s --json
 //   vantage rpe kitti gt.txt est.txt --delta 100 --delta-unit m -r angle_deg
+//   vantage rpe tum gt.txt est.txt --delta 10 --delta-unit d --all-pairs
 //
 // Output: evo's title and statistics block (or one JSON object with --json). Bad input (file,
 // line, option) is reported on stderr with exit code 1.
 #include <charconv>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -37,6 +39,7 @@ struct MetricSettings {
   // RPE only.
   double delta = RpeOptions{}.delta;
   std::string delta_unit = "f";
+  bool all_pairs = false;
 };
 
 std::string Number(double v) {
@@ -63,7 +66,8 @@ std::string Title(Metric metric, const MetricSettings& s, PoseRelation relation,
                       PoseRelationDescription(relation) + " (" + PoseRelationUnit(relation) + ")";
   if (metric == Metric::kRpe) {
     title += std::string("\nfor delta = ") + Number(rpe.delta) + " (" +
-             DeltaUnitName(rpe.delta_unit) + ") using consecutive pairs";
+             DeltaUnitName(rpe.delta_unit) + ") using " +
+             (rpe.all_pairs ? "all pairs" : "consecutive pairs");
   }
   switch (AlignmentTypeOf(s)) {
     case AlignmentType::kSe3:
@@ -145,6 +149,7 @@ void PrintJson(Metric metric, const MetricSettings& s, PoseRelation relation, co
   if (metric == Metric::kRpe) {
     out += ", \"delta\": " + Number(rpe.delta) + ", \"delta_unit\": \"" +
            DeltaUnitName(rpe.delta_unit) + "\"";
+    out += std::string(", \"all_pairs\": ") + (rpe.all_pairs ? "true" : "false");
     out += ", \"pose_pairs\": " + std::to_string(ev.result.pairs.size());
   }
   out += ", \"stats\": {\"max\": " + Number(st.max) + ", \"mean\": " + Number(st.mean) +
@@ -169,6 +174,7 @@ Status Run(Metric metric, TrajectoryFormat format, const MetricSettings& s) {
     StatusOr<DeltaUnit> unit = ParseDeltaUnit(s.delta_unit);
     if (!unit.ok()) return unit.status();
     rpe.delta_unit = *unit;
+    rpe.all_pairs = s.all_pairs;
     std::string error;
     if (!rpe.IsValid(&error)) return Status::InvalidArgument(error);
   }
@@ -179,6 +185,21 @@ Status Run(Metric metric, TrajectoryFormat format, const MetricSettings& s) {
   options.alignment.align_origin = s.align_origin;
   options.alignment.n_to_align = s.n_to_align;
   if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
+
+  // --save-aligned must not overwrite an input (the estimate would be lost).
+  if (!s.save_aligned.empty()) {
+    for (const std::string* input : {&s.ref_file, &s.est_file}) {
+      std::error_code ec_same, ec_out, ec_in;
+      const bool same_file = std::filesystem::equivalent(s.save_aligned, *input, ec_same);
+      const std::filesystem::path out = std::filesystem::weakly_canonical(s.save_aligned, ec_out);
+      const std::filesystem::path in = std::filesystem::weakly_canonical(*input, ec_in);
+      if ((!ec_same && same_file) || (!ec_out && !ec_in && out == in)) {
+        return Status::InvalidArgument("--save-aligned " + s.save_aligned +
+                                       " is an input file (" + *input +
+                                       "); refusing to overwrite it");
+      }
+    }
+  }
 
   // evo: the EuRoC reference is the ground-truth CSV, the estimate a TUM file.
   const TrajectoryFormat est_format =
@@ -239,9 +260,13 @@ void AddFormatSubcommand(CLI::App& parent, Metric metric, TrajectoryFormat forma
       ->capture_default_str();
   if (metric == Metric::kRpe) {
     cmd->add_option("-d,--delta", s.delta, "delta between pose pairs")->capture_default_str();
-    cmd->add_option("-u,--delta-unit,--delta_unit", s.delta_unit, "unit of delta: f (frames), m")
-        ->check(CLI::IsMember({"f", "m"}))
+    cmd->add_option("-u,--delta-unit,--delta_unit", s.delta_unit,
+                    "unit of delta: f (frames), m (meters), d (degrees), r (radians)")
+        ->check(CLI::IsMember({"f", "m", "d", "r"}))
         ->capture_default_str();
+    cmd->add_flag("--all-pairs,--all_pairs", s.all_pairs,
+                  "use all pairs with the delta (within 10 % for m, d, r) instead of "
+                  "consecutive pairs");
   }
   cmd->add_flag("--json", s.json, "print one JSON object instead of the text report");
   cmd->add_option("--save-aligned,--save_aligned", s.save_aligned,

@@ -29,8 +29,11 @@ struct PlanArgs {
   std::string trajectory_path;
   std::string planner = "iglov";
   std::string solver;
-  int degree = -1;  // -1: the planner's default
+  int degree = -1;  // only used when given (degree_given)
   int horizon = 6;  // L (Table I)
+  bool solver_given = false;
+  bool degree_given = false;
+  bool horizon_given = false;
   double resolution = 0.4;
   std::vector<std::string> options;
   bool json = false;
@@ -91,6 +94,10 @@ std::string SummaryJson(const std::optional<SolverSummary>& s) {
   return o.str();
 }
 
+// --horizon bounds: L future poses are handed to the planner per pose (Table I: L = 6); the
+// horizon problem grows with L, so a huge L is a memory error rather than a plan.
+constexpr int kMaxHorizon = 100;
+
 int RunPlan(const PlanArgs& a) {
   PlannerParams params;
   for (const std::string& kv : a.options) {
@@ -99,15 +106,51 @@ int RunPlan(const PlanArgs& a) {
       std::cerr << "vantage plan: --option '" << kv << "' is not key=value\n";
       return 2;
     }
-    params[kv.substr(0, eq)] = kv.substr(eq + 1);
+    const std::string key = kv.substr(0, eq);
+    if (params.count(key) != 0) {
+      std::cerr << "vantage plan: --option " << key << " is given twice\n";
+      return 2;
+    }
+    params[key] = kv.substr(eq + 1);
   }
-  if (!a.solver.empty()) params["solver"] = a.solver;
-  if (a.degree >= 0) params["degree"] = std::to_string(a.degree);
-  if (a.planner == "iglov") params["horizon"] = std::to_string(a.horizon);
-  if (a.horizon < 1) {
-    std::cerr << "vantage plan: --horizon must be >= 1\n";
+  // A value given both as a dedicated flag and as --option is a conflict, not a silent choice.
+  const struct {
+    const char* key;
+    bool given;
+    std::string value;
+  } flags[] = {{"solver", a.solver_given, a.solver},
+               {"degree", a.degree_given, std::to_string(a.degree)},
+               {"horizon", a.horizon_given, std::to_string(a.horizon)}};
+  for (const auto& f : flags) {
+    const auto it = params.find(f.key);
+    if (it == params.end()) continue;
+    if (std::string(f.key) == "horizon" && !f.given) {
+      std::cerr << "vantage plan: --option horizon=" << it->second
+                << ": use --horizon (it also sets how many future poses are given)\n";
+      return 2;
+    }
+    if (f.given) {
+      std::cerr << "vantage plan: --" << f.key << " " << f.value << " conflicts with --option "
+                << f.key << "=" << it->second << "\n";
+      return 2;
+    }
+  }
+  if (a.solver_given && a.solver.empty()) {
+    std::cerr << "vantage plan: --solver must not be empty (e.g. gd)\n";
     return 2;
   }
+  if (a.degree_given && a.degree < 1) {
+    std::cerr << "vantage plan: --degree must be >= 1 (got " << a.degree << ")\n";
+    return 2;
+  }
+  if (a.horizon < 1 || a.horizon > kMaxHorizon) {
+    std::cerr << "vantage plan: --horizon must be in [1, " << kMaxHorizon << "] (got "
+              << a.horizon << ")\n";
+    return 2;
+  }
+  if (a.solver_given) params["solver"] = a.solver;
+  if (a.degree_given) params["degree"] = std::to_string(a.degree);
+  if (a.planner == "iglov") params["horizon"] = std::to_string(a.horizon);
   auto planner = CreatePlanner(a.planner, params);
   if (!planner.ok()) {
     std::cerr << "vantage plan: " << planner.status().ToString() << "\n";
@@ -143,6 +186,7 @@ int RunPlan(const PlanArgs& a) {
   } else {
     std::cout << "t,status,x,y,z,yaw,pitch,objective,planning_time_ms,message,summary\n";
   }
+  std::size_t failed = 0;
   for (size_t k = 0; k < traj.size(); ++k) {
     PlanningInput in;
     in.map = &*map;
@@ -159,6 +203,7 @@ int RunPlan(const PlanArgs& a) {
                          (traj[i1].time - traj[i0].time);
     }
     const PlanResult r = (*planner)->Plan(in);
+    if (r.status == PlanStatus::kFailed) ++failed;
     if (a.json) {
       std::cout << "  {\"t\": " << JsonNumber(in.time) << ", \"landing_point\": ["
                 << JsonNumber(r.landing_point.x()) << ", " << JsonNumber(r.landing_point.y())
@@ -181,6 +226,16 @@ int RunPlan(const PlanArgs& a) {
     }
   }
   if (a.json) std::cout << "]\n";
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "vantage plan: error writing the output\n";
+    return 1;
+  }
+  if (failed > 0) {
+    std::cerr << "vantage plan: " << failed << " of " << traj.size()
+              << " poses FAILED (see the status and message columns)\n";
+    return 1;
+  }
   return 0;
 }
 
@@ -196,15 +251,23 @@ void RegisterPlanCommand(CLI::App& app, ExitCode& exit_code) {
   std::string planners;
   for (const std::string& n : PlannerNames()) planners += (planners.empty() ? "" : ", ") + n;
   cmd->add_option("--planner", args->planner, "Planner: " + planners)->capture_default_str();
-  cmd->add_option("--solver", args->solver, "iglov: solver registry name (default gd)");
-  cmd->add_option("--degree", args->degree, "iglov: polynomial degree n (default 6)");
-  cmd->add_option("--horizon", args->horizon, "Horizon length L (future poses given)")
-      ->capture_default_str();
+  CLI::Option* solver =
+      cmd->add_option("--solver", args->solver, "iglov: solver registry name (default gd)");
+  CLI::Option* degree =
+      cmd->add_option("--degree", args->degree, "iglov: polynomial degree n >= 1 (default 6)");
+  CLI::Option* horizon =
+      cmd->add_option("--horizon", args->horizon, "Horizon length L in [1, 100] (future poses given)")
+          ->capture_default_str();
   cmd->add_option("--resolution", args->resolution, "Voxel edge [m]")->capture_default_str();
   cmd->add_option("--option", args->options,
                   "Planner option key=value (see planner_factory.h), repeatable");
   cmd->add_flag("--json", args->json, "JSON array instead of CSV");
-  cmd->callback([args, &exit_code] { exit_code.value = RunPlan(*args); });
+  cmd->callback([args, solver, degree, horizon, &exit_code] {
+    args->solver_given = solver->count() > 0;
+    args->degree_given = degree->count() > 0;
+    args->horizon_given = horizon->count() > 0;
+    exit_code.value = RunPlan(*args);
+  });
 }
 
 }  // namespace vantage::cli
