@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # README command 2: set up, build, and run the whole test suite — the Release build through
-# ctest, then an ASan+UBSan build of the tests through ctest. CI runs exactly this.
+# ctest, then an ASan+UBSan build of the tests through ctest, a short libFuzzer pass over the
+# readers and the config loader (scripts/fuzz.sh, VANTAGE_FUZZ_SECONDS per target, default 20)
+# and the Slurm / GNU parallel check (scripts/test_slurm.sh; SKIPPED where Slurm cannot
+# start). CI runs exactly this.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -15,3 +18,10 @@ scripts/build.sh asan
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs"
+
+echo "== libFuzzer: regression inputs, then a short pass per target =="
+scripts/fuzz.sh replay
+scripts/fuzz.sh "${VANTAGE_FUZZ_SECONDS:-20}"
+
+echo "== Slurm job array and GNU parallel against a local sweep =="
+scripts/test_slurm.sh

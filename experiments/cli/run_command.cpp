@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
 
 #include "commands.h"
 #include "vantage/experiments/experiment.h"
@@ -46,11 +47,17 @@ class Progress {
 };
 
 // Checks that the output folder can be written before any run starts.
+// Checks that the output folder can be written before any run starts (the probe file is
+// removed again). An empty --out would write into the current directory: an error.
 Status PrepareOutDir(const std::string& dir) {
+  if (dir.empty()) return Status::InvalidArgument("--out must name a folder (got '')");
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(dir) / "runs", ec);
   if (ec) return Status::IoError(dir + ": cannot create output folder: " + ec.message());
-  return WriteFileAtomically((std::filesystem::path(dir) / ".write_test").string(), "ok\n");
+  const std::string probe = (std::filesystem::path(dir) / ".write_test").string();
+  VANTAGE_RETURN_IF_ERROR(WriteFileAtomically(probe, "ok\n"));
+  std::filesystem::remove(probe, ec);
+  return Status::Ok();
 }
 
 int Execute(const Config& base, std::vector<RunSpec> runs, int jobs, const std::string& out,
@@ -61,6 +68,19 @@ int Execute(const Config& base, std::vector<RunSpec> runs, int jobs, const std::
   for (RunSpec& r : runs) {
     r.params[kConfigHashParam] = hash;
     r.id = MakeRunId(r.params, r.seed);
+  }
+  // Two runs with one id would run twice and race for one record file.
+  std::set<std::string> ids;
+  for (const RunSpec& r : runs) {
+    if (!ids.insert(r.id).second) {
+      std::cerr << "vantage: run " << r.id
+                << " appears twice (a planner or seed listed twice?)\n";
+      return 2;
+    }
+  }
+  if (out.empty()) {
+    std::cerr << "vantage: --out must name a folder (got '')\n";
+    return 2;
   }
   // Every run's configuration is checked before anything runs or is written.
   for (const RunSpec& r : runs) {
@@ -201,7 +221,7 @@ void RegisterSweepCommand(CLI::App& app, ExitCode& exit_code) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("sweep", "The cartesian grid of a sweep file (resumable, shardable)");
-  cmd->add_option("sweep", args->sweep, "sweep file (base, sweep, seeds)")->required();
+  cmd->add_option("sweep", args->sweep, "sweep file (base, set, sweep, seeds)")->required();
   cmd->add_option("--jobs", args->jobs, "parallel runs")->check(CLI::Range(1, 256));
   cmd->add_option("--shard", args->shard, "run only shard I of N (I/N, 0-based)");
   cmd->add_option("--out", args->out, "output folder (shared by all shards)");
@@ -219,11 +239,26 @@ void RegisterSweepCommand(CLI::App& app, ExitCode& exit_code) {
       exit_code.value = 2;
       return;
     }
-    StatusOr<Config> config = LoadExperimentConfig(grid->base, args->overrides);
+    // base:, then the sweep file's set: (errors name the sweep file and line), then --set.
+    StatusOr<Config> config = LoadExperimentConfig(grid->base, {});
     if (!config.ok()) {
       std::cerr << "vantage sweep: " << config.status().message() << "\n";
       exit_code.value = 2;
       return;
+    }
+    for (const auto& [assignment, where] : grid->set) {
+      if (Status st = config->Set(assignment); !st.ok()) {
+        std::cerr << "vantage sweep: " << where << ": key 'set': " << st.message() << "\n";
+        exit_code.value = 2;
+        return;
+      }
+    }
+    for (const std::string& o : args->overrides) {
+      if (Status st = config->Set(o); !st.ok()) {
+        std::cerr << "vantage sweep: " << st.message() << "\n";
+        exit_code.value = 2;
+        return;
+      }
     }
     std::vector<RunSpec> runs = SelectShard(ExpandGrid(*grid), index, count);
     exit_code.value = Execute(*config, runs, args->jobs, args->out, false);

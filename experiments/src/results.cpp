@@ -154,6 +154,12 @@ Status WriteFileAtomically(const std::string& path, const std::string& text) {
   return Status::Ok();
 }
 
+bool IsTimingMetric(const std::string& name) {
+  const std::string suffix = "_ms";
+  return name.find("time") != std::string::npos && name.size() > suffix.size() &&
+         name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 Status WriteRunRecord(const RunRecord& r, const std::string& dir) {
   if (r.run_id.empty() || r.run_id.find('/') != std::string::npos) {
     return Status::InvalidArgument("invalid run id '" + r.run_id + "'");
@@ -189,10 +195,16 @@ StatusOr<std::vector<RunRecord>> ReadRunRecords(const std::vector<std::string>& 
       const std::string json = RunRecordToJson(*r);
       auto it = by_id.find(r->run_id);
       if (it != by_id.end()) {
-        // The same run in two shards: fine if identical apart from timing and host.
+        // The same run in two shards: fine if identical apart from timing and host (the
+        // timing metrics, e.g. planning_time_mean_ms, depend on the machine and its load).
         RunRecord a = it->second.first, b = *r;
         a.wall_time_seconds = b.wall_time_seconds = 0;
         a.host = b.host = "";
+        for (RunRecord* x : {&a, &b}) {
+          for (auto& [name, value] : x->metrics) {
+            if (IsTimingMetric(name)) value = 0.0;
+          }
+        }
         if (RunRecordToJson(a) != RunRecordToJson(b)) {
           return Status::FailedPrecondition("run " + r->run_id + " appears in " +
                                             it->second.second + " and " + f.string() +

@@ -18,6 +18,9 @@ std::string Line(const std::string& path, const YAML::Node& n) {
 // Largest sensible seed count for one sweep file; guards against typos like `seeds: 1e9`.
 constexpr std::int64_t kMaxSeeds = 100000;
 
+// Readable part of a run id at most; with "~" and 16 hex digits an id stays below 180 bytes.
+constexpr std::size_t kMaxReadableIdBytes = 160;
+
 }  // namespace
 
 StatusOr<SweepGrid> ReadSweepFile(const std::string& path) {
@@ -29,7 +32,9 @@ StatusOr<SweepGrid> ReadSweepFile(const std::string& path) {
   } catch (const YAML::Exception& ex) {
     return Status::ParseError(path + ":" + std::to_string(ex.mark.line + 1) + ": " + ex.msg);
   }
-  if (!root.IsMap()) return Status::ParseError(path + ": a sweep file is a map (base, sweep, seeds)");
+  if (!root.IsMap()) {
+    return Status::ParseError(path + ": a sweep file is a map (base, set, sweep, seeds)");
+  }
   SweepGrid grid;
   try {
     for (const auto& kv : root) {
@@ -48,6 +53,11 @@ StatusOr<SweepGrid> ReadSweepFile(const std::string& path) {
               if (!item.IsScalar()) {
                 return Status::ParseError(Line(path, item) + ": key 'sweep." + name + "': values must be scalars");
               }
+              if (std::find(values.begin(), values.end(), item.Scalar()) != values.end()) {
+                return Status::InvalidArgument(Line(path, item) + ": key 'sweep." + name +
+                                               "': value '" + item.Scalar() +
+                                               "' is listed twice (the runs would repeat)");
+              }
               values.push_back(item.Scalar());
             }
           } else if (axis.second.IsScalar()) {
@@ -61,7 +71,15 @@ StatusOr<SweepGrid> ReadSweepFile(const std::string& path) {
       } else if (key == "seeds") {
         grid.seeds.clear();
         if (v.IsSequence()) {
-          for (const auto& s : v) grid.seeds.push_back(s.as<std::uint64_t>());
+          for (const auto& s : v) {
+            const std::uint64_t seed = s.as<std::uint64_t>();
+            if (std::find(grid.seeds.begin(), grid.seeds.end(), seed) != grid.seeds.end()) {
+              return Status::InvalidArgument(Line(path, s) + ": key 'seeds': seed " +
+                                             std::to_string(seed) +
+                                             " is listed twice (the runs would repeat)");
+            }
+            grid.seeds.push_back(seed);
+          }
         } else {
           const std::int64_t n = v.as<std::int64_t>();
           if (n < 1 || n > kMaxSeeds) {
@@ -71,9 +89,34 @@ StatusOr<SweepGrid> ReadSweepFile(const std::string& path) {
           for (std::int64_t s = 0; s < n; ++s) grid.seeds.push_back(static_cast<std::uint64_t>(s));
         }
         if (grid.seeds.empty()) return Status::InvalidArgument(Line(path, v) + ": key 'seeds': empty");
+      } else if (key == "set") {
+        if (!v.IsMap()) {
+          return Status::ParseError(Line(path, v) + ": key 'set': expected a map of key: value");
+        }
+        for (const auto& entry : v) {
+          const std::string name = entry.first.as<std::string>();
+          std::string value;
+          if (entry.second.IsScalar()) {
+            value = entry.second.Scalar();
+          } else if (entry.second.IsSequence()) {
+            value = "[";
+            for (const auto& item : entry.second) {
+              if (!item.IsScalar()) {
+                return Status::ParseError(Line(path, item) + ": key 'set." + name +
+                                          "': sequence items must be scalars");
+              }
+              value += (value.size() > 1 ? ", " : "") + item.Scalar();
+            }
+            value += "]";
+          } else {
+            return Status::ParseError(Line(path, entry.second) + ": key 'set." + name +
+                                      "': expected a scalar or a sequence");
+          }
+          grid.set.emplace_back(name + "=" + value, Line(path, entry.first));
+        }
       } else {
         return Status::InvalidArgument(Line(path, kv.first) + ": unknown key '" + key +
-                                       "' (expected base, sweep, seeds)");
+                                       "' (expected base, set, sweep, seeds)");
       }
     }
   } catch (const YAML::Exception& ex) {
@@ -97,6 +140,19 @@ std::string MakeRunId(const std::map<std::string, std::string>& params, std::uin
   for (unsigned char c : exact) {
     h ^= c;
     h *= 16777619u;
+  }
+  // Long ids (many or long parameters) would exceed the 255-byte file-name limit of
+  // `runs/<id>.json.tmp`: the readable part is cut and a 64-bit hash of the exact text keeps
+  // them unique. Short ids keep their historical form (existing results stay valid).
+  if (safe.size() > kMaxReadableIdBytes) {
+    std::uint64_t h64 = 14695981039346656037ull;  // FNV-1a 64
+    for (unsigned char c : exact) {
+      h64 ^= c;
+      h64 *= 1099511628211ull;
+    }
+    char buf64[20];
+    std::snprintf(buf64, sizeof(buf64), "%016llx", static_cast<unsigned long long>(h64));
+    return safe.substr(0, kMaxReadableIdBytes) + "~" + buf64;
   }
   char buf[10];
   std::snprintf(buf, sizeof(buf), "%08x", h);

@@ -1,4 +1,35 @@
 vantage_add_test(vantage_runner_tests
   SOURCES config_test.cpp results_test.cpp embedded_test.cpp experiment_test.cpp
           closed_loop_test.cpp regression_eval_test.cpp map_eval_test.cpp export_test.cpp
+          sweep_hardening_test.cpp
   LIBS vantage::experiments)
+
+# Issue 16, the runner's command line: duplicate run ids, an empty --out, errors in a sweep
+# file's set: named by file and line. Each wrapper prints "exit=<code>".
+set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli_hardening)
+file(MAKE_DIRECTORY ${_work}/empty_out)
+add_test(NAME run_cli_duplicate_planners
+         COMMAND sh -c "\"$0\" run mapping_eval --planners iglov,iglov --seeds 1 --out \"$1/dup\"; echo exit=$?"
+                 $<TARGET_FILE:vantage> ${_work})
+set_tests_properties(run_cli_duplicate_planners PROPERTIES
+  PASS_REGULAR_EXPRESSION "appears twice \\(a planner or seed listed twice\\?\\)\nexit=2")
+add_test(NAME run_cli_empty_out_writes_nothing
+         COMMAND sh -c "cd \"$1\" && \"$0\" run mapping_eval --planners rsdt --seeds 1 --out ''; echo exit=$?; ls -A; echo end"
+                 $<TARGET_FILE:vantage> ${_work}/empty_out)
+set_tests_properties(run_cli_empty_out_writes_nothing PROPERTIES
+  PASS_REGULAR_EXPRESSION "--out must name a folder \\(got ''\\)\nexit=2\nend")
+add_test(NAME sweep_cli_set_error_names_file_and_line
+         COMMAND sh -c "printf 'base: mapping_eval\\nset:\\n  experiment.nope: 1\\nsweep:\\n  planner.name: [rsdt]\\n' > \"$1/bad_set.yaml\"; \"$0\" sweep \"$1/bad_set.yaml\" --out \"$1/bad_set\"; echo exit=$?"
+                 $<TARGET_FILE:vantage> ${_work})
+set_tests_properties(sweep_cli_set_error_names_file_and_line PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad_set\\.yaml:3: key 'set': [^\n]*experiment\\.nope[^\n]*\nexit=2")
+# The top-level handler: an allocation failure (horizon.length=10000 under a 1 GB address-space
+# limit) is a message and exit 3, not an uncaught std::bad_alloc (exit 134). Not under ASan,
+# whose shadow memory does not fit a 1 GB address space.
+if(NOT VANTAGE_SANITIZE)
+  add_test(NAME run_cli_out_of_memory_is_a_message
+           COMMAND sh -c "ulimit -v 1000000; \"$0\" run mapping_eval --planners iglov --seeds 1 --set horizon.length=10000 --out \"$1/oom\"; echo exit=$?"
+                   $<TARGET_FILE:vantage> ${_work})
+  set_tests_properties(run_cli_out_of_memory_is_a_message PROPERTIES
+    PASS_REGULAR_EXPRESSION "vantage: error: out of memory[^\n]*\nexit=3")
+endif()

@@ -50,11 +50,16 @@ struct RunRecord {
 std::string RunRecordToJson(const RunRecord& r);
 StatusOr<RunRecord> RunRecordFromJson(const std::string& json, const std::string& source);
 
+// Metrics that measure the machine, not the result: a name containing "time" and ending in
+// "_ms" (planning_time_mean_ms). They may differ between two copies of one run.
+bool IsTimingMetric(const std::string& name);
+
 // Atomically writes `<dir>/runs/<run_id>.json` (creating folders).
 Status WriteRunRecord(const RunRecord& r, const std::string& dir);
 bool RunRecordExists(const std::string& dir, const std::string& run_id);
 // Reads every record under `<dir>/runs/` of each dir, sorted by run_id; a run_id present in
-// several dirs with different content is an error (shards must be disjoint).
+// several dirs with different content is an error (shards must be disjoint); wall time, host
+// and timing metrics (IsTimingMetric) are not compared.
 StatusOr<std::vector<RunRecord>> ReadRunRecords(const std::vector<std::string>& dirs);
 
 // Writes `text` to `path` atomically (temporary file in the same folder, then rename).

@@ -8,7 +8,13 @@
 //     planner.name: [rsdt, iglov]
 //     planner.solver: [gd, nlopt-lbfgs]
 //     polynomial.degree: [4, 6, 8]
+//   set:                                # optional: keys fixed for every run of the sweep
+//     sim.max_time: 10
 //   seeds: 3                            # seeds 0, 1, 2 (or a list: [0, 7, 9])
+//
+// `set:` entries are applied after `base:` and before the command line's --set (which wins);
+// an error in one names the sweep file and line. Relative paths (the sweep file itself, base:,
+// --out) resolve against the current directory — for Slurm, the submit directory.
 //
 // ExpandGrid() turns it into RunSpecs in a fixed order (keys sorted, last key fastest, seed
 // fastest of all). A run's id is derived from its parameters and seed only, so it is the same
@@ -21,6 +27,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vantage/common/status.h"
@@ -38,6 +45,9 @@ struct SweepGrid {
   std::string base;  // optional config file layered under the grid ("" = defaults only)
   std::map<std::string, std::vector<std::string>> axes;  // key -> values
   std::vector<std::uint64_t> seeds = {0};
+  // `set:` — keys fixed for every run of the sweep, as "key=value" assignments (applied after
+  // `base:` and before --set on the command line), each with the "file:line" that set it.
+  std::vector<std::pair<std::string, std::string>> set;  // (assignment, file:line)
 };
 
 // Reads a sweep file; errors name file, line and key.

@@ -1,0 +1,116 @@
+// Sweeps and merged results (issue 16): timing fields are not conflicts when merging folders
+// (item 11), `set:` fixes keys for every run.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "vantage/experiments/results.h"
+#include "vantage/experiments/sweep.h"
+
+namespace vantage {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path TempDir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() /
+               ("vantage_sweep_hardening_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+RunRecord Record() {
+  RunRecord r;
+  r.run_id = "planner.name=rsdt,seed=0~00000001";
+  r.params = {{"planner.name", "rsdt"}};
+  r.outcome = RunOutcome::kOk;
+  r.metrics = {{"ape_rmse", 0.25}, {"planning_time_mean_ms", 1.5}, {"frames", 10}};
+  r.host = "local";
+  return r;
+}
+
+TEST(MergeResults, TimingMetricsMayDifferButResultsMayNot) {
+  const fs::path a = TempDir("a"), b = TempDir("b");
+  RunRecord r = Record();
+  ASSERT_TRUE(WriteRunRecord(r, a.string()).ok());
+  r.metrics["planning_time_mean_ms"] = 7.25;  // another machine, another load
+  r.host = "slurm-node";
+  r.wall_time_seconds = 42;
+  ASSERT_TRUE(WriteRunRecord(r, b.string()).ok());
+  StatusOr<std::vector<RunRecord>> merged = ReadRunRecords({a.string(), b.string()});
+  ASSERT_TRUE(merged.ok()) << merged.status().message();
+  EXPECT_EQ(merged->size(), 1u);
+  // A result field (frames) differing is still a conflict.
+  r.metrics["frames"] = 11;
+  ASSERT_TRUE(WriteRunRecord(r, b.string()).ok());
+  EXPECT_EQ(ReadRunRecords({a.string(), b.string()}).status().code(),
+            StatusCode::kFailedPrecondition);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(MergeResults, TimingMetricNames) {
+  EXPECT_TRUE(IsTimingMetric("planning_time_mean_ms"));
+  EXPECT_FALSE(IsTimingMetric("ape_rmse"));
+  EXPECT_FALSE(IsTimingMetric("duration_s"));  // simulated time: a result
+  EXPECT_FALSE(IsTimingMetric("frames"));
+}
+
+TEST(SweepFile, SetFixesKeysWithTheirLines) {
+  const fs::path dir = TempDir("set");
+  const fs::path f = dir / "s.yaml";
+  std::ofstream(f) << "base: mapping_eval\nset:\n  experiment.max_time: 2.0\n"
+                      "  experiment.planners: [rsdt, iglov]\nsweep:\n  planner.name: [rsdt]\n";
+  StatusOr<SweepGrid> g = ReadSweepFile(f.string());
+  ASSERT_TRUE(g.ok()) << g.status().message();
+  ASSERT_EQ(g->set.size(), 2u);
+  EXPECT_EQ(g->set[0].first, "experiment.max_time=2.0");
+  EXPECT_EQ(g->set[0].second, f.string() + ":3");
+  EXPECT_EQ(g->set[1].first, "experiment.planners=[rsdt, iglov]");
+  EXPECT_EQ(g->set[1].second, f.string() + ":4");
+  std::ofstream(f) << "set: [a, b]\n";
+  g = ReadSweepFile(f.string());
+  ASSERT_FALSE(g.ok());
+  EXPECT_NE(g.status().message().find("s.yaml:1: key 'set': expected a map"), std::string::npos)
+      << g.status().message();
+  fs::remove_all(dir);
+}
+
+TEST(SweepFile, RepeatedSeedsAndValuesAreErrorsWithTheirLine) {
+  const fs::path dir = TempDir("dup");
+  const fs::path f = dir / "s.yaml";
+  std::ofstream(f) << "sweep:\n  planner.name: [rsdt]\nseeds: [1, 1]\n";
+  StatusOr<SweepGrid> g = ReadSweepFile(f.string());
+  ASSERT_FALSE(g.ok());
+  EXPECT_NE(g.status().message().find("s.yaml:3: key 'seeds': seed 1 is listed twice"),
+            std::string::npos)
+      << g.status().message();
+  std::ofstream(f) << "sweep:\n  planner.name: [iglov, iglov]\n";
+  g = ReadSweepFile(f.string());
+  ASSERT_FALSE(g.ok());
+  EXPECT_NE(g.status().message().find("s.yaml:2: key 'sweep.planner.name': value 'iglov' is "
+                                      "listed twice"),
+            std::string::npos)
+      << g.status().message();
+  fs::remove_all(dir);
+}
+
+TEST(RunId, LongIdsAreCutAndHashedShortOnesUnchanged) {
+  std::map<std::string, std::string> params;
+  for (int k = 0; k < 20; ++k) params["key_number_" + std::to_string(k)] = std::string(20, 'v');
+  const std::string id = MakeRunId(params, 3);
+  EXPECT_LE(id.size(), 180u);  // "runs/<id>.json.tmp" well below 255 bytes
+  params["key_number_19"] = std::string(20, 'w');  // differs only after the cut
+  const std::string other = MakeRunId(params, 3);
+  EXPECT_LE(other.size(), 180u);
+  EXPECT_NE(id, other);
+  EXPECT_EQ(id.substr(0, 160), other.substr(0, 160));
+  // Short ids keep their form: readable text, '~', 8 hex digits.
+  EXPECT_EQ(MakeRunId({{"planner.name", "rsdt"}}, 0).substr(0, 25), "planner.name=rsdt,seed=0~");
+  EXPECT_EQ(MakeRunId({{"planner.name", "rsdt"}}, 0).size(), 33u);
+}
+
+}  // namespace
+}  // namespace vantage
