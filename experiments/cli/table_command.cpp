@@ -110,6 +110,11 @@ void RegisterTableCommand(CLI::App& app, ExitCode& exit_code) {
       exit_code.value = 1;
       return;
     }
+    if (Status st = CheckTableInput(*records, t); !st.ok()) {
+      std::cerr << "vantage table: " << st.message() << "\n";
+      exit_code.value = 1;
+      return;
+    }
     std::cout << RenderTable(*records, t);
     exit_code.value = 0;
   });

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace vantage {
@@ -103,6 +104,51 @@ std::string Row(const std::vector<std::string>& cells, TableFormat format) {
 }
 
 }  // namespace
+
+Status CheckTableInput(const std::vector<RunRecord>& records, const TableOptions& options) {
+  for (const std::string& m : options.metrics) {
+    bool seen = false;
+    for (const RunRecord& r : records) seen = seen || r.metrics.count(m) != 0;
+    if (!seen && !records.empty()) {
+      return Status::FailedPrecondition("no run has the metric '" + m + "'");
+    }
+  }
+  // group name -> (params outside group_by of its first record, that record's id)
+  std::map<std::string, std::pair<std::map<std::string, std::string>, std::string>> first;
+  for (const RunRecord& r : records) {
+    std::string name;
+    std::map<std::string, std::string> rest = r.params;
+    for (const std::string& key : options.group_by) {
+      auto it = r.params.find(key);
+      name += (name.empty() ? "" : ", ") + (it == r.params.end() ? std::string("-") : it->second);
+      rest.erase(key);
+    }
+    if (name.empty()) name = "all";
+    auto [it, inserted] = first.emplace(name, std::make_pair(rest, r.run_id));
+    if (inserted || it->second.first == rest) continue;
+    std::set<std::string> keys;
+    for (const auto& [k, v] : rest) {
+      auto o = it->second.first.find(k);
+      if (o == it->second.first.end() || o->second != v) keys.insert(k);
+    }
+    for (const auto& [k, v] : it->second.first) {
+      if (!rest.count(k)) keys.insert(k);
+    }
+    std::string list;
+    for (const std::string& k : keys) {
+      auto a = it->second.first.find(k);
+      auto b = rest.find(k);
+      list += (list.empty() ? "" : ", ") + k + " (" +
+              (a == it->second.first.end() ? std::string("unset") : a->second) + " vs " +
+              (b == rest.end() ? std::string("unset") : b->second) + ")";
+    }
+    return Status::FailedPrecondition(
+        "the cell '" + name + "' would pool runs of different configurations (" +
+        it->second.second + " and " + r.run_id + " differ in " + list +
+        "); add the keys to --group-by, or table the folders separately");
+  }
+  return Status::Ok();
+}
 
 std::string RenderTable(const std::vector<RunRecord>& records, const TableOptions& options) {
   // Groups in first-seen order of sorted records (records come sorted by run id).

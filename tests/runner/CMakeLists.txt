@@ -33,3 +33,10 @@ if(NOT VANTAGE_SANITIZE)
   set_tests_properties(run_cli_out_of_memory_is_a_message PROPERTIES
     PASS_REGULAR_EXPRESSION "vantage: error: out of memory[^\n]*\nexit=3")
 endif()
+# vantage table never pools two configurations into one cell (item 10) nor prints a column of
+# a metric no run has (item 17): two mapping_eval runs of rsdt with different max_time.
+add_test(NAME table_cli_refuses_pooling_configs
+         COMMAND sh -c "rm -rf \"$1/pool\"; for t in 0.4 0.6; do \"$0\" run mapping_eval --planners rsdt --seeds 1 --set experiment.max_time=$t --out \"$1/pool\" >/dev/null 2>&1 || exit 9; done; \"$0\" table \"$1/pool\"; echo exit=$?; \"$0\" table \"$1/pool\" --layout custom --group-by planner.name,config --metrics nope; echo exit=$?"
+                 $<TARGET_FILE:vantage> ${_work})
+set_tests_properties(table_cli_refuses_pooling_configs PROPERTIES
+  PASS_REGULAR_EXPRESSION "the cell 'rsdt' would pool runs of different configurations \\([^\n]*differ in config \\([0-9a-f]+ vs [0-9a-f]+\\)\\)[^\n]*\nexit=1\nvantage table: no run has the metric 'nope'\nexit=1")

@@ -8,6 +8,7 @@
 
 #include "vantage/experiments/results.h"
 #include "vantage/experiments/sweep.h"
+#include "vantage/experiments/table.h"
 
 namespace vantage {
 namespace {
@@ -110,6 +111,31 @@ TEST(RunId, LongIdsAreCutAndHashedShortOnesUnchanged) {
   // Short ids keep their form: readable text, '~', 8 hex digits.
   EXPECT_EQ(MakeRunId({{"planner.name", "rsdt"}}, 0).substr(0, 25), "planner.name=rsdt,seed=0~");
   EXPECT_EQ(MakeRunId({{"planner.name", "rsdt"}}, 0).size(), 33u);
+}
+
+TEST(TableInput, CellsPoolOneConfigurationOnly) {
+  RunRecord a = Record();
+  a.params = {{"config", "aaaa"}, {"planner.name", "rsdt"}};
+  a.run_id = "a";
+  RunRecord b = a;
+  b.run_id = "b";
+  b.seed = 1;
+  TableOptions t;
+  t.group_by = {"planner.name"};
+  t.metrics = {"ape_rmse"};
+  EXPECT_TRUE(CheckTableInput({a, b}, t).ok());  // seeds of one configuration: fine
+  b.params["config"] = "bbbb";
+  const Status pooled = CheckTableInput({a, b}, t);
+  ASSERT_FALSE(pooled.ok());
+  EXPECT_NE(pooled.message().find("the cell 'rsdt' would pool runs of different configurations "
+                                  "(a and b differ in config (aaaa vs bbbb))"),
+            std::string::npos)
+      << pooled.message();
+  t.group_by = {"planner.name", "config"};
+  EXPECT_TRUE(CheckTableInput({a, b}, t).ok());
+  t.metrics = {"nope"};
+  EXPECT_NE(CheckTableInput({a, b}, t).message().find("no run has the metric 'nope'"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -51,4 +51,10 @@ struct TableOptions {
 
 std::string RenderTable(const std::vector<RunRecord>& records, const TableOptions& options);
 
+// A cell may pool only repetitions of one configuration (runs that differ in their seed).
+// kFailedPrecondition naming the group and the parameter keys whose values differ inside it
+// ("config" is the hash of the base configuration, see config-<hash>.yaml in the folder), or
+// naming a metric that no record has.
+Status CheckTableInput(const std::vector<RunRecord>& records, const TableOptions& options);
+
 }  // namespace vantage
