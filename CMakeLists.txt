@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(VANTAGE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI)" OFF)
 option(VANTAGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VANTAGE_TSAN "Build with ThreadSanitizer (scripts/run_tests.sh builds only vantage_sweep_tests so)" OFF)
 option(VANTAGE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VANTAGE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 

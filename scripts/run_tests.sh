@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # README command 2: set up, build, and run the whole test suite — the Release build through
 # ctest, then an ASan+UBSan build of the tests through ctest, a short libFuzzer pass over the
-# readers and the config loader (scripts/fuzz.sh, VANTAGE_FUZZ_SECONDS per target, default 20)
+# readers and the config loader (scripts/fuzz.sh, VANTAGE_FUZZ_SECONDS per target, default 20),
+# a ThreadSanitizer build of the sweep tests (build/tsan, that target only)
 # and the Slurm / GNU parallel check (scripts/test_slurm.sh; SKIPPED where Slurm cannot
 # start). CI runs exactly this.
 set -euo pipefail
@@ -18,6 +19,13 @@ scripts/build.sh asan
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs"
+
+echo "== ThreadSanitizer: the sweep machinery (worker threads, concurrent record writes) =="
+tsan_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DVANTAGE_TSAN=ON -DVANTAGE_BUILD_BENCHMARKS=OFF)
+if command -v ccache >/dev/null 2>&1; then tsan_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+cmake -S . -B build/tsan "${tsan_args[@]}" >/dev/null
+cmake --build build/tsan -j "$jobs" --target vantage_sweep_tests
+TSAN_OPTIONS=halt_on_error=1 build/tsan/tests/runner/vantage_sweep_tests --gtest_brief=1
 
 echo "== libFuzzer: regression inputs, then a short pass per target =="
 scripts/fuzz.sh replay

@@ -40,3 +40,17 @@ add_test(NAME table_cli_refuses_pooling_configs
                  $<TARGET_FILE:vantage> ${_work})
 set_tests_properties(table_cli_refuses_pooling_configs PROPERTIES
   PASS_REGULAR_EXPRESSION "the cell 'rsdt' would pool runs of different configurations \\([^\n]*differ in config \\([0-9a-f]+ vs [0-9a-f]+\\)\\)[^\n]*\nexit=1\nvantage table: no run has the metric 'nope'\nexit=1")
+
+# The sweep machinery alone (sweep, results, table + Status), for the ThreadSanitizer build:
+# scripts/run_tests.sh configures build/tsan with -DVANTAGE_TSAN=ON and builds only this
+# target (RunSweep's worker threads, concurrent record writes), without the framework.
+add_library(vantage_sweep_core STATIC EXCLUDE_FROM_ALL
+  ${PROJECT_SOURCE_DIR}/experiments/src/sweep.cpp ${PROJECT_SOURCE_DIR}/experiments/src/results.cpp
+  ${PROJECT_SOURCE_DIR}/experiments/src/table.cpp ${PROJECT_SOURCE_DIR}/core/src/common/status.cpp)
+vantage_target_options(vantage_sweep_core)
+target_include_directories(vantage_sweep_core PUBLIC ${PROJECT_SOURCE_DIR}/core/include
+                           ${PROJECT_SOURCE_DIR}/experiments/include)
+target_link_libraries(vantage_sweep_core PUBLIC yaml-cpp)
+add_executable(vantage_sweep_tests EXCLUDE_FROM_ALL results_test.cpp sweep_hardening_test.cpp)
+vantage_target_options(vantage_sweep_tests)
+target_link_libraries(vantage_sweep_tests PRIVATE vantage_sweep_core GTest::gtest_main)

@@ -138,5 +138,39 @@ TEST(TableInput, CellsPoolOneConfigurationOnly) {
             std::string::npos);
 }
 
+// Many runs on 4 worker threads into one folder: every record written once, progress counts
+// consistent (run under ThreadSanitizer by scripts/run_tests.sh).
+TEST(SweepThreads, FourWorkersWriteEveryRecordOnce) {
+  const fs::path dir = TempDir("threads");
+  SweepGrid grid;
+  grid.axes["planner.name"] = {"a", "b", "c", "d"};
+  grid.seeds = {0, 1, 2, 3, 4, 5, 6, 7};
+  const std::vector<RunSpec> runs = ExpandGrid(grid);
+  SweepOptions o;
+  o.jobs = 4;
+  o.out_dir = dir.string();
+  int callbacks = 0;
+  o.on_run_finished = [&](const SweepProgress&, const RunRecord&) { ++callbacks; };
+  StatusOr<SweepProgress> p = RunSweep(
+      runs,
+      [](const RunSpec& s) {
+        RunRecord r;
+        r.run_id = s.id;
+        r.params = s.params;
+        r.seed = s.seed;
+        r.outcome = RunOutcome::kOk;
+        r.metrics["ape_rmse"] = static_cast<double>(s.seed);
+        return r;
+      },
+      o);
+  ASSERT_TRUE(p.ok()) << p.status().message();
+  EXPECT_EQ(p->finished, 32);
+  EXPECT_EQ(callbacks, 32);
+  StatusOr<std::vector<RunRecord>> back = ReadRunRecords({dir.string()});
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->size(), 32u);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace vantage
