@@ -14,7 +14,7 @@ add_test(NAME run_cli_duplicate_planners
 set_tests_properties(run_cli_duplicate_planners PROPERTIES
   PASS_REGULAR_EXPRESSION "appears twice \\(a planner or seed listed twice\\?\\)\nexit=2")
 add_test(NAME run_cli_empty_out_writes_nothing
-         COMMAND sh -c "cd \"$1\" && \"$0\" run mapping_eval --planners rsdt --seeds 1 --out ''; echo exit=$?; ls -A; echo end"
+         COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\" && cd \"$1\" && \"$0\" run mapping_eval --planners rsdt --seeds 1 --out ''; echo exit=$?; ls -A; echo end"
                  $<TARGET_FILE:vantage> ${_work}/empty_out)
 set_tests_properties(run_cli_empty_out_writes_nothing PROPERTIES
   PASS_REGULAR_EXPRESSION "--out must name a folder \\(got ''\\)\nexit=2\nend")
