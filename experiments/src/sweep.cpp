@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <exception>
 #include <mutex>
+#include <new>
 #include <thread>
 
 namespace vantage {
@@ -20,6 +22,16 @@ constexpr std::int64_t kMaxSeeds = 100000;
 
 // Readable part of a run id at most; with "~" and 16 hex digits an id stays below 180 bytes.
 constexpr std::size_t kMaxReadableIdBytes = 160;
+
+RunRecord ErrorRecord(const RunSpec& spec, const std::string& message) {
+  RunRecord r;
+  r.run_id = spec.id;
+  r.params = spec.params;
+  r.seed = spec.seed;
+  r.outcome = RunOutcome::kError;
+  r.message = message;
+  return r;
+}
 
 }  // namespace
 
@@ -221,7 +233,18 @@ StatusOr<SweepProgress> RunSweep(const std::vector<RunSpec>& runs, const RunFunc
     while (true) {
       const size_t i = next.fetch_add(1);
       if (i >= todo.size()) return;
-      RunRecord record = run(*todo[i]);
+      // An exception must not escape a worker thread (std::terminate, all results of the
+      // sweep lost): the run becomes an error record and the sweep goes on.
+      RunRecord record;
+      try {
+        record = run(*todo[i]);
+      } catch (const std::bad_alloc&) {
+        record = ErrorRecord(*todo[i], "out of memory during the run");
+      } catch (const std::exception& e) {
+        record = ErrorRecord(*todo[i], std::string("exception during the run: ") + e.what());
+      } catch (...) {
+        record = ErrorRecord(*todo[i], "exception of unknown type during the run");
+      }
       const Status written = WriteRunRecord(record, options.out_dir);
       std::lock_guard<std::mutex> lock(mutex);
       if (!written.ok()) {

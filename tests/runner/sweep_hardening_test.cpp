@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <new>
 
 #include "vantage/experiments/results.h"
 #include "vantage/experiments/sweep.h"
@@ -169,6 +170,41 @@ TEST(SweepThreads, FourWorkersWriteEveryRecordOnce) {
   StatusOr<std::vector<RunRecord>> back = ReadRunRecords({dir.string()});
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(back->size(), 32u);
+  fs::remove_all(dir);
+}
+
+TEST(SweepThreads, AnExceptionInARunIsAnErrorRecordNotTermination) {
+  const fs::path dir = TempDir("throw");
+  SweepGrid grid;
+  grid.axes["planner.name"] = {"a", "b"};
+  grid.seeds = {0, 1};
+  SweepOptions o;
+  o.jobs = 2;
+  o.out_dir = dir.string();
+  StatusOr<SweepProgress> p = RunSweep(
+      ExpandGrid(grid),
+      [](const RunSpec& s) -> RunRecord {
+        if (s.seed == 1) throw std::bad_alloc();
+        RunRecord r;
+        r.run_id = s.id;
+        r.params = s.params;
+        r.outcome = RunOutcome::kOk;
+        return r;
+      },
+      o);
+  ASSERT_TRUE(p.ok()) << p.status().message();
+  EXPECT_EQ(p->finished, 4);
+  EXPECT_EQ(p->failed, 2);
+  StatusOr<std::vector<RunRecord>> back = ReadRunRecords({dir.string()});
+  ASSERT_TRUE(back.ok());
+  int errors = 0;
+  for (const RunRecord& r : *back) {
+    if (r.outcome == RunOutcome::kError) {
+      ++errors;
+      EXPECT_EQ(r.message, "out of memory during the run");
+    }
+  }
+  EXPECT_EQ(errors, 2);
   fs::remove_all(dir);
 }
 
