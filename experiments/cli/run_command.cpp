@@ -183,6 +183,21 @@ void RegisterRunCommand(CLI::App& app, ExitCode& exit_code) {
       }
       planners = *p;
     }
+    // planner.name is the grid axis of `vantage run`: a --set of it would be silently replaced
+    // by every planner of the list (issue 16 item 7).
+    for (const std::string& o : args->overrides) {
+      if (o.rfind("planner.name=", 0) == 0) {
+        std::cerr << "vantage run: --set " << o
+                  << ": vantage run takes the planners from --planners (or experiment.planners)\n";
+        exit_code.value = 2;
+        return;
+      }
+    }
+    if (planners.empty()) {
+      std::cerr << "vantage run: no planners to run (--planners or experiment.planners is empty)\n";
+      exit_code.value = 2;
+      return;
+    }
     const std::vector<std::string> known = PlannerNames();
     for (const std::string& p : planners) {
       if (std::find(known.begin(), known.end(), p) == known.end()) {

@@ -23,16 +23,6 @@ constexpr std::int64_t kMaxSeeds = 100000;
 // Readable part of a run id at most; with "~" and 16 hex digits an id stays below 180 bytes.
 constexpr std::size_t kMaxReadableIdBytes = 160;
 
-RunRecord ErrorRecord(const RunSpec& spec, const std::string& message) {
-  RunRecord r;
-  r.run_id = spec.id;
-  r.params = spec.params;
-  r.seed = spec.seed;
-  r.outcome = RunOutcome::kError;
-  r.message = message;
-  return r;
-}
-
 }  // namespace
 
 StatusOr<SweepGrid> ReadSweepFile(const std::string& path) {
@@ -233,17 +223,28 @@ StatusOr<SweepProgress> RunSweep(const std::vector<RunSpec>& runs, const RunFunc
     while (true) {
       const size_t i = next.fetch_add(1);
       if (i >= todo.size()) return;
-      // An exception must not escape a worker thread (std::terminate, all results of the
-      // sweep lost): the run becomes an error record and the sweep goes on.
+      // An exception must not escape a worker thread (std::terminate, exit 134). It is not a
+      // result either (out of memory says nothing about the planner): no record is written,
+      // so a rerun retries the run, and the sweep stops handing out work and fails.
       RunRecord record;
+      std::string exception;
       try {
         record = run(*todo[i]);
       } catch (const std::bad_alloc&) {
-        record = ErrorRecord(*todo[i], "out of memory during the run");
+        exception = "out of memory during the run";
       } catch (const std::exception& e) {
-        record = ErrorRecord(*todo[i], std::string("exception during the run: ") + e.what());
+        exception = std::string("exception during the run: ") + e.what();
       } catch (...) {
-        record = ErrorRecord(*todo[i], "exception of unknown type during the run");
+        exception = "exception of unknown type during the run";
+      }
+      if (!exception.empty()) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (first_error.ok()) {
+          first_error = Status::Internal("run " + todo[i]->id + ": " + exception +
+                                         " (no record written; rerun to retry it)");
+        }
+        next = todo.size();
+        return;
       }
       const Status written = WriteRunRecord(record, options.out_dir);
       std::lock_guard<std::mutex> lock(mutex);

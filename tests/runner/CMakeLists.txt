@@ -23,14 +23,21 @@ add_test(NAME sweep_cli_set_error_names_file_and_line
                  $<TARGET_FILE:vantage> ${_work})
 set_tests_properties(sweep_cli_set_error_names_file_and_line PROPERTIES
   PASS_REGULAR_EXPRESSION "bad_set\\.yaml:3: key 'set': [^\n]*experiment\\.nope[^\n]*\nexit=2")
-# The top-level handler: an allocation failure (horizon.length=10000 under a 1 GB address-space
-# limit) is a message and exit 3, not an uncaught std::bad_alloc (exit 134). Not under ASan,
-# whose shadow memory does not fit a 1 GB address space.
+# Allocation failures (not under ASan, whose shadow memory does not fit a small address space):
+# - in a run (horizon.length=10000 under a 1 GB limit): RunSweep reports it, writes no record
+#   (a rerun retries) and the command fails, instead of std::terminate on a worker (exit 134);
+# - in the main thread (a 3-million-point map under 400 MB): the top-level handler in main.cpp
+#   prints a message and exits 3 instead of an uncaught std::bad_alloc.
 if(NOT VANTAGE_SANITIZE)
   add_test(NAME run_cli_out_of_memory_is_a_message
-           COMMAND sh -c "ulimit -v 1000000; \"$0\" run mapping_eval --planners iglov --seeds 1 --set horizon.length=10000 --out \"$1/oom\"; echo exit=$?"
+           COMMAND sh -c "rm -rf \"$1/oom\"; ulimit -v 1000000; \"$0\" run mapping_eval --planners iglov --seeds 1 --set horizon.length=10000 --out \"$1/oom\"; echo exit=$?; ls \"$1/oom/runs\" | wc -l"
                    $<TARGET_FILE:vantage> ${_work})
   set_tests_properties(run_cli_out_of_memory_is_a_message PROPERTIES
+    PASS_REGULAR_EXPRESSION "out of memory during the run \\(no record written; rerun to retry it\\)\nexit=1\n0\n")
+  add_test(NAME plan_cli_out_of_memory_top_level_handler
+           COMMAND sh -c "awk 'BEGIN{for(i=0;i<3000000;i++) printf \"%d,%d,%d\\n\", i%1000, int(i/1000)%1000, int(i/1000000)}' > \"$1/big.csv\"; (ulimit -v 400000; \"$0\" plan --map \"$1/big.csv\" --trajectory \"$2\" > /dev/null); echo exit=$?; rm -f \"$1/big.csv\""
+                   $<TARGET_FILE:vantage> ${_work} ${PROJECT_SOURCE_DIR}/tests/planning/data/cli_base.tum)
+  set_tests_properties(plan_cli_out_of_memory_top_level_handler PROPERTIES
     PASS_REGULAR_EXPRESSION "vantage: error: out of memory[^\n]*\nexit=3")
 endif()
 # vantage table never pools two configurations into one cell (item 10) nor prints a column of
@@ -54,3 +61,9 @@ target_link_libraries(vantage_sweep_core PUBLIC yaml-cpp)
 add_executable(vantage_sweep_tests EXCLUDE_FROM_ALL results_test.cpp sweep_hardening_test.cpp)
 vantage_target_options(vantage_sweep_tests)
 target_link_libraries(vantage_sweep_tests PRIVATE vantage_sweep_core GTest::gtest_main)
+# --set planner.name=... is not silently replaced, an empty planner list is an error (item 7, 17).
+add_test(NAME run_cli_set_planner_name_rejected
+         COMMAND sh -c "\"$0\" run mapping_eval --set planner.name=nope --out \"$1/pn\"; echo exit=$?; \"$0\" run mapping_eval --set 'experiment.planners=[]' --out \"$1/pn\"; echo exit=$?"
+                 $<TARGET_FILE:vantage> ${_work})
+set_tests_properties(run_cli_set_planner_name_rejected PROPERTIES
+  PASS_REGULAR_EXPRESSION "--set planner\\.name=nope: vantage run takes the planners from --planners[^\n]*\nexit=2\nvantage run: no planners to run[^\n]*\nexit=2")

@@ -173,38 +173,30 @@ TEST(SweepThreads, FourWorkersWriteEveryRecordOnce) {
   fs::remove_all(dir);
 }
 
-TEST(SweepThreads, AnExceptionInARunIsAnErrorRecordNotTermination) {
+TEST(SweepThreads, AnExceptionInARunFailsTheSweepWithoutARecord) {
   const fs::path dir = TempDir("throw");
   SweepGrid grid;
-  grid.axes["planner.name"] = {"a", "b"};
+  grid.axes["planner.name"] = {"a"};
   grid.seeds = {0, 1};
   SweepOptions o;
   o.jobs = 2;
   o.out_dir = dir.string();
-  StatusOr<SweepProgress> p = RunSweep(
-      ExpandGrid(grid),
-      [](const RunSpec& s) -> RunRecord {
-        if (s.seed == 1) throw std::bad_alloc();
-        RunRecord r;
-        r.run_id = s.id;
-        r.params = s.params;
-        r.outcome = RunOutcome::kOk;
-        return r;
-      },
-      o);
-  ASSERT_TRUE(p.ok()) << p.status().message();
-  EXPECT_EQ(p->finished, 4);
-  EXPECT_EQ(p->failed, 2);
-  StatusOr<std::vector<RunRecord>> back = ReadRunRecords({dir.string()});
-  ASSERT_TRUE(back.ok());
-  int errors = 0;
-  for (const RunRecord& r : *back) {
-    if (r.outcome == RunOutcome::kError) {
-      ++errors;
-      EXPECT_EQ(r.message, "out of memory during the run");
-    }
-  }
-  EXPECT_EQ(errors, 2);
+  const std::vector<RunSpec> runs = ExpandGrid(grid);
+  auto run = [](const RunSpec& s) -> RunRecord {
+    if (s.seed == 1) throw std::bad_alloc();
+    RunRecord r;
+    r.run_id = s.id;
+    r.params = s.params;
+    r.outcome = RunOutcome::kOk;
+    return r;
+  };
+  StatusOr<SweepProgress> p = RunSweep(runs, run, o);
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.status().message().find("run " + runs[1].id + ": out of memory during the run"),
+            std::string::npos)
+      << p.status().message();
+  // No record for the failed run: a rerun retries it instead of reporting it done.
+  EXPECT_FALSE(RunRecordExists(dir.string(), runs[1].id));
   fs::remove_all(dir);
 }
 

@@ -13,7 +13,13 @@ namespace vantage {
 
 StatusOr<std::vector<StampedBasePose>> ReadTumBaseTrajectory(const std::string& path) {
   StatusOr<BoundedLineReader> reader = BoundedLineReader::Open(path, "trajectory file");
-  if (!reader.ok()) return reader.status();
+  if (!reader.ok()) {
+    // kIoError for a missing file, as before the bounded reader.
+    if (reader.status().code() == StatusCode::kNotFound) {
+      return Status::IoError(reader.status().message());
+    }
+    return reader.status();
+  }
   std::vector<StampedBasePose> poses;
   std::string line;
   while (true) {

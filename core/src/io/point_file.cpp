@@ -300,6 +300,17 @@ StatusOr<std::vector<MapPoint>> ReadPointPlyFrom(BoundedLineReader& reader) {
   return points;
 }
 
+// The point and base-trajectory readers report a missing file as kIoError (their contract
+// since before the bounded reader, which says kNotFound).
+StatusOr<BoundedLineReader> OpenPointFile(const std::string& path, bool binary) {
+  StatusOr<BoundedLineReader> reader =
+      BoundedLineReader::Open(path, "point file", InputLimits{}, binary);
+  if (!reader.ok() && reader.status().code() == StatusCode::kNotFound) {
+    return Status::IoError(reader.status().message());
+  }
+  return reader;
+}
+
 }  // namespace
 
 StatusOr<std::vector<MapPoint>> ReadPointCsv(std::istream& in, const std::string& name) {
@@ -313,14 +324,13 @@ StatusOr<std::vector<MapPoint>> ReadPointPly(std::istream& in, const std::string
 }
 
 StatusOr<std::vector<MapPoint>> ReadPointCsv(const std::string& path) {
-  StatusOr<BoundedLineReader> reader = BoundedLineReader::Open(path, "point file");
+  StatusOr<BoundedLineReader> reader = OpenPointFile(path, /*binary=*/false);
   if (!reader.ok()) return reader.status();
   return ReadPointCsvFrom(*reader);
 }
 
 StatusOr<std::vector<MapPoint>> ReadPointPly(const std::string& path) {
-  StatusOr<BoundedLineReader> reader =
-      BoundedLineReader::Open(path, "point file", InputLimits{}, /*binary=*/true);
+  StatusOr<BoundedLineReader> reader = OpenPointFile(path, /*binary=*/true);
   if (!reader.ok()) return reader.status();
   return ReadPointPlyFrom(*reader);
 }
