@@ -275,6 +275,19 @@ void RegisterSweepCommand(CLI::App& app, ExitCode& exit_code) {
         return;
       }
     }
+    // Every value of every sweep axis, checked against the config with the sweep file's
+    // line (not reported later as a --set error of one run, issue 16 item 9).
+    for (const auto& [key, values] : grid->axes) {
+      for (const std::string& value : values) {
+        Config probe = *config;
+        if (Status st = probe.Set(key + "=" + value); !st.ok()) {
+          std::cerr << "vantage sweep: " << grid->axis_lines[key] << ": key 'sweep." << key
+                    << "': " << st.message() << "\n";
+          exit_code.value = 2;
+          return;
+        }
+      }
+    }
     std::vector<RunSpec> runs = SelectShard(ExpandGrid(*grid), index, count);
     exit_code.value = Execute(*config, runs, args->jobs, args->out, false);
   });

@@ -69,6 +69,7 @@ StatusOr<SweepGrid> ReadSweepFile(const std::string& path) {
             return Status::ParseError(Line(path, axis.second) + ": key 'sweep." + name + "': no values");
           }
           grid.axes[name] = values;
+          grid.axis_lines[name] = Line(path, axis.first);
         }
       } else if (key == "seeds") {
         grid.seeds.clear();

@@ -67,3 +67,9 @@ add_test(NAME run_cli_set_planner_name_rejected
                  $<TARGET_FILE:vantage> ${_work})
 set_tests_properties(run_cli_set_planner_name_rejected PROPERTIES
   PASS_REGULAR_EXPRESSION "--set planner\\.name=nope: vantage run takes the planners from --planners[^\n]*\nexit=2\nvantage run: no planners to run[^\n]*\nexit=2")
+# A bad key or value on a sweep axis names the sweep file and line (item 9).
+add_test(NAME sweep_cli_axis_error_names_file_and_line
+         COMMAND sh -c "printf 'base: mapping_eval\\nsweep:\\n  planner.name: [rsdt]\\n  horizon.lenght: [4, 6]\\n' > \"$1/bad_axis.yaml\"; \"$0\" sweep \"$1/bad_axis.yaml\" --out \"$1/bad_axis\"; echo exit=$?"
+                 $<TARGET_FILE:vantage> ${_work})
+set_tests_properties(sweep_cli_axis_error_names_file_and_line PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad_axis\\.yaml:4: key 'sweep\\.horizon\\.lenght': [^\n]*horizon\\.lenght[^\n]*\nexit=2")

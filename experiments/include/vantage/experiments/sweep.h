@@ -48,6 +48,7 @@ struct SweepGrid {
   // `set:` — keys fixed for every run of the sweep, as "key=value" assignments (applied after
   // `base:` and before --set on the command line), each with the "file:line" that set it.
   std::vector<std::pair<std::string, std::string>> set;  // (assignment, file:line)
+  std::map<std::string, std::string> axis_lines;          // sweep key -> "file:line"
 };
 
 // Reads a sweep file; errors name file, line and key.
