@@ -46,6 +46,13 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
 };
 
+// Config::Set's messages start with "--set"; for a sweep file's set:/sweep: entries the file
+// and line are given instead.
+std::string WithoutSetPrefix(const std::string& message) {
+  const std::string prefix = "--set: ";
+  return message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message;
+}
+
 // Checks that the output folder can be written before any run starts.
 // Checks that the output folder can be written before any run starts (the probe file is
 // removed again). An empty --out would write into the current directory: an error.
@@ -263,7 +270,8 @@ void RegisterSweepCommand(CLI::App& app, ExitCode& exit_code) {
     }
     for (const auto& [assignment, where] : grid->set) {
       if (Status st = config->Set(assignment); !st.ok()) {
-        std::cerr << "vantage sweep: " << where << ": key 'set': " << st.message() << "\n";
+        std::cerr << "vantage sweep: " << where << ": key 'set': " << WithoutSetPrefix(st.message())
+                  << "\n";
         exit_code.value = 2;
         return;
       }
@@ -282,7 +290,7 @@ void RegisterSweepCommand(CLI::App& app, ExitCode& exit_code) {
         Config probe = *config;
         if (Status st = probe.Set(key + "=" + value); !st.ok()) {
           std::cerr << "vantage sweep: " << grid->axis_lines[key] << ": key 'sweep." << key
-                    << "': " << st.message() << "\n";
+                    << "': " << WithoutSetPrefix(st.message()) << "\n";
           exit_code.value = 2;
           return;
         }
