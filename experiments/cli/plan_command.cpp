@@ -7,6 +7,10 @@
 // (x forward, z up). For pose k the planner sees the map, pose k, the next `horizon` positions
 // of the trajectory as the predicted positions (the motion direction comes from them) and the
 // finite-difference velocity. Prints one record per pose: CSV (default) or a JSON array.
+//
+// Exit codes: 0 all rows planned; 1 bad input file, unwritable output, or any row FAILED
+// (the rows are still printed); 2 bad options: --degree < 1, --solver '', --horizon outside
+// [1, 100], a key given both as a flag and as --option, or twice as --option.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
