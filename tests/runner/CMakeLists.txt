@@ -1,4 +1,75 @@
 vantage_add_test(vantage_runner_tests
   SOURCES config_test.cpp results_test.cpp embedded_test.cpp experiment_test.cpp
           closed_loop_test.cpp regression_eval_test.cpp map_eval_test.cpp export_test.cpp
+          sweep_hardening_test.cpp
   LIBS vantage::experiments)
+
+# Issue 16, the runner's command line: duplicate run ids, an empty --out, errors in a sweep
+# file's set: named by file and line. Each wrapper prints "exit=<code>".
+set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli_hardening)
+file(MAKE_DIRECTORY ${_work}/empty_out)
+add_test(NAME run_cli_duplicate_planners
+         COMMAND sh -c "\"$0\" run mapping_eval --planners iglov,iglov --seeds 1 --out \"$1/dup\"; echo exit=$?"
+                 $<TARGET_FILE:vantage> ${_work})
+set_tests_properties(run_cli_duplicate_planners PROPERTIES
+  PASS_REGULAR_EXPRESSION "appears twice \\(a planner or seed listed twice\\?\\)\nexit=2")
+add_test(NAME run_cli_empty_out_writes_nothing
+         COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\" && cd \"$1\" && \"$0\" run mapping_eval --planners rsdt --seeds 1 --out ''; echo exit=$?; ls -A; echo end"
+                 $<TARGET_FILE:vantage> ${_work}/empty_out)
+set_tests_properties(run_cli_empty_out_writes_nothing PROPERTIES
+  PASS_REGULAR_EXPRESSION "--out must name a folder \\(got ''\\)\nexit=2\nend")
+add_test(NAME sweep_cli_set_error_names_file_and_line
+         COMMAND sh -c "printf 'base: mapping_eval\\nset:\\n  experiment.nope: 1\\nsweep:\\n  planner.name: [rsdt]\\n' > \"$1/bad_set.yaml\"; \"$0\" sweep \"$1/bad_set.yaml\" --out \"$1/bad_set\"; echo exit=$?"
+                 $<TARGET_FILE:vantage> ${_work})
+set_tests_properties(sweep_cli_set_error_names_file_and_line PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad_set\\.yaml:3: key 'set': [^\n]*experiment\\.nope[^\n]*\nexit=2")
+# Allocation failures (not under ASan, whose shadow memory does not fit a small address space):
+# - in a run (horizon.length=10000 under a 1 GB limit): RunSweep reports it, writes no record
+#   (a rerun retries) and the command fails, instead of std::terminate on a worker (exit 134);
+# - in the main thread (a 3-million-point map under 400 MB): the top-level handler in main.cpp
+#   prints a message and exits 3 instead of an uncaught std::bad_alloc.
+if(NOT VANTAGE_SANITIZE)
+  add_test(NAME run_cli_out_of_memory_is_a_message
+           COMMAND sh -c "rm -rf \"$1/oom\"; ulimit -v 1000000; \"$0\" run mapping_eval --planners iglov --seeds 1 --set horizon.length=10000 --out \"$1/oom\"; echo exit=$?; ls \"$1/oom/runs\" | wc -l"
+                   $<TARGET_FILE:vantage> ${_work})
+  set_tests_properties(run_cli_out_of_memory_is_a_message PROPERTIES
+    PASS_REGULAR_EXPRESSION "out of memory during the run \\(no record written; rerun to retry it\\)\nexit=1\n0\n")
+  add_test(NAME plan_cli_out_of_memory_top_level_handler
+           COMMAND sh -c "awk 'BEGIN{for(i=0;i<3000000;i++) printf \"%d,%d,%d\\n\", i%1000, int(i/1000)%1000, int(i/1000000)}' > \"$1/big.csv\"; (ulimit -v 400000; \"$0\" plan --map \"$1/big.csv\" --trajectory \"$2\" > /dev/null); echo exit=$?; rm -f \"$1/big.csv\""
+                   $<TARGET_FILE:vantage> ${_work} ${PROJECT_SOURCE_DIR}/tests/planning/data/cli_base.tum)
+  set_tests_properties(plan_cli_out_of_memory_top_level_handler PROPERTIES
+    PASS_REGULAR_EXPRESSION "vantage: error: out of memory[^\n]*\nexit=3")
+endif()
+# vantage table never pools two configurations into one cell (item 10) nor prints a column of
+# a metric no run has (item 17): two mapping_eval runs of rsdt with different max_time.
+add_test(NAME table_cli_refuses_pooling_configs
+         COMMAND sh -c "rm -rf \"$1/pool\"; for t in 0.4 0.6; do \"$0\" run mapping_eval --planners rsdt --seeds 1 --set experiment.max_time=$t --out \"$1/pool\" >/dev/null 2>&1 || exit 9; done; \"$0\" table \"$1/pool\"; echo exit=$?; \"$0\" table \"$1/pool\" --layout custom --group-by planner.name,config --metrics nope; echo exit=$?"
+                 $<TARGET_FILE:vantage> ${_work})
+set_tests_properties(table_cli_refuses_pooling_configs PROPERTIES
+  PASS_REGULAR_EXPRESSION "the cell 'rsdt' would pool runs of different configurations \\([^\n]*differ in config \\([0-9a-f]+ vs [0-9a-f]+\\)\\)[^\n]*\nexit=1\nvantage table: no run has the metric 'nope'\nexit=1")
+
+# The sweep machinery alone (sweep, results, table + Status), for the ThreadSanitizer build:
+# scripts/run_tests.sh configures build/tsan with -DVANTAGE_TSAN=ON and builds only this
+# target (RunSweep's worker threads, concurrent record writes), without the framework.
+add_library(vantage_sweep_core STATIC EXCLUDE_FROM_ALL
+  ${PROJECT_SOURCE_DIR}/experiments/src/sweep.cpp ${PROJECT_SOURCE_DIR}/experiments/src/results.cpp
+  ${PROJECT_SOURCE_DIR}/experiments/src/table.cpp ${PROJECT_SOURCE_DIR}/core/src/common/status.cpp)
+vantage_target_options(vantage_sweep_core)
+target_include_directories(vantage_sweep_core PUBLIC ${PROJECT_SOURCE_DIR}/core/include
+                           ${PROJECT_SOURCE_DIR}/experiments/include)
+target_link_libraries(vantage_sweep_core PUBLIC yaml-cpp)
+add_executable(vantage_sweep_tests EXCLUDE_FROM_ALL results_test.cpp sweep_hardening_test.cpp)
+vantage_target_options(vantage_sweep_tests)
+target_link_libraries(vantage_sweep_tests PRIVATE vantage_sweep_core GTest::gtest_main)
+# --set planner.name=... is not silently replaced, an empty planner list is an error (item 7, 17).
+add_test(NAME run_cli_set_planner_name_rejected
+         COMMAND sh -c "\"$0\" run mapping_eval --set planner.name=nope --out \"$1/pn\"; echo exit=$?; \"$0\" run mapping_eval --set 'experiment.planners=[]' --out \"$1/pn\"; echo exit=$?"
+                 $<TARGET_FILE:vantage> ${_work})
+set_tests_properties(run_cli_set_planner_name_rejected PROPERTIES
+  PASS_REGULAR_EXPRESSION "--set planner\\.name=nope: vantage run takes the planners from --planners[^\n]*\nexit=2\nvantage run: no planners to run[^\n]*\nexit=2")
+# A bad key or value on a sweep axis names the sweep file and line (item 9).
+add_test(NAME sweep_cli_axis_error_names_file_and_line
+         COMMAND sh -c "printf 'base: mapping_eval\\nsweep:\\n  planner.name: [rsdt]\\n  horizon.lenght: [4, 6]\\n' > \"$1/bad_axis.yaml\"; \"$0\" sweep \"$1/bad_axis.yaml\" --out \"$1/bad_axis\"; echo exit=$?"
+                 $<TARGET_FILE:vantage> ${_work})
+set_tests_properties(sweep_cli_axis_error_names_file_and_line PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad_axis\\.yaml:4: key 'sweep\\.horizon\\.lenght': [^\n]*horizon\\.lenght[^\n]*\nexit=2")
