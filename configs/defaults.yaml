@@ -32,6 +32,7 @@ camera:
   # total depth σ is the paper's δz = 1.425e-3·z² m (Sec. V-B; Khoshelham & Elberink 2012).
   disparity_noise_persistent: 0.0355  # [px], fixed per landmark
   disparity_noise_frame: 0.0355       # [px], fresh per frame
+  disparity_step: 0.125               # [px] disparity quantisation (Kinect: 1/8 px); 0 = none
   descriptor_flip: 0.05        # per-bit flip probability of an observed ORB descriptor
   descriptor_flip_blur: 0.10   # added flip probability per 3 px of motion blur
   exposure_time: 0.005        # [s], sets motion blur (docs/simulation.md)

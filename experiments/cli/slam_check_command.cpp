@@ -29,7 +29,8 @@ void RegisterSlamCheckCommand(CLI::App& app, ExitCode& exit_code) {
   cmd->add_option("--segment", args->options.segment, "RPE segment length [m] (default 10)");
   cmd->add_option("--seed", args->options.seed, "sensor-noise seed (default 1)");
   cmd->add_option("--cases", args->cases,
-                  "comma-separated subset of forward,pitched_down,backward,yaw_sine,half_water "
+                  "comma-separated subset of forward,pitched_down,backward,yaw_sine,half_water,"
+                  "water_dominated "
                   "(default: all)");
   cmd->add_option("--set", args->overrides, "override a config key: key.path=value (repeatable)");
   cmd->callback([args, &exit_code] {

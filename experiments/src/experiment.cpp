@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <unordered_set>
 
 #include "vantage/experiments/embedded_files.h"
 #include "vantage/experiments/planner_factory.h"
@@ -25,6 +26,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
+// Map points farther than this many sensor ranges from the camera are left out of the
+// information map (see RunLoop).
+constexpr double kMapPointRangeFactor = 3.0;
 
 StatusOr<std::string> ReadText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -190,6 +194,7 @@ StatusOr<Settings> ReadSettings(const Config& c, std::uint64_t seed) {
   s.sim.observer.disparity_noise_persistent =
       r.Real("camera.disparity_noise_persistent", 0.0, 10.0);
   s.sim.observer.disparity_noise_frame = r.Real("camera.disparity_noise_frame", 0.0, 10.0);
+  s.sim.observer.disparity_step = r.Real("camera.disparity_step", 0.0, 10.0);
   s.sim.observer.descriptor_flip = r.Real("camera.descriptor_flip", 0.0, 0.5);
   s.sim.observer.descriptor_flip_blur = r.Real("camera.descriptor_flip_blur", 0.0, 10.0);
   s.sim.observer.exposure_time = r.Real("camera.exposure_time", 0.0, 0.2);
@@ -272,6 +277,7 @@ struct LoopResult {
   int plan_fallbacks = 0;
   int frames = 0, keyframes = 0;
   std::size_t map_points = 0;
+  int map_points_ignored = 0;  // SLAM map-point updates beyond kMapPointRangeFactor × range
   double distance = 0.0, duration = 0.0, failure_time = 0.0;
   Eigen::Vector3d failure_position = Eigen::Vector3d::Zero();
 };
@@ -302,6 +308,7 @@ StatusOr<LoopResult> RunLoop(const Settings& s, const ClosedLoopObserver& observ
   double next_plan_time = 0.0;
   double commanded_yaw = simulator->gimbal().commanded_yaw();
   std::optional<ClosedLoopView> last_view;  // the last tracked estimate (for on_finished)
+  std::unordered_set<MapPointId> points_in_map;  // lookup only
   while (!simulator->Done()) {
     if (s.max_time > 0.0 && simulator->time() > s.max_time) break;
     StatusOr<sim::SimulatedFrame> frame = simulator->NextFrame();
@@ -319,12 +326,27 @@ StatusOr<LoopResult> RunLoop(const Settings& s, const ClosedLoopObserver& observ
     out.tracking.push_back(*track);
     out.distance = frame->base.arc_length;
     out.duration = frame->observation.frame.time;
+    // A map point far beyond the sensor's range from the camera (a SLAM failure, e.g. a
+    // diverged bundle adjustment) carries no information for the planner and may lie outside
+    // the map's key range: the map leaves it out (counted) until it comes back in range.
+    const Eigen::Vector3d camera_estimate = track->pose.translation();
     for (const MapPointUpdate& u : slam->TakeMapUpdates()) {
+      const bool in_map = points_in_map.count(u.id) != 0;
+      const bool usable =
+          u.position.allFinite() &&
+          (u.position - camera_estimate).norm() <= kMapPointRangeFactor * s.sim.observer.intrinsics.max_range;
       Status st;
-      switch (u.kind) {
-        case MapPointUpdate::Kind::kInserted: st = map->Insert(u.id, u.position); break;
-        case MapPointUpdate::Kind::kMoved: st = map->Move(u.id, u.position); break;
-        case MapPointUpdate::Kind::kRemoved: st = map->Remove(u.id); break;
+      if (u.kind == MapPointUpdate::Kind::kRemoved || !usable) {
+        if (in_map) {
+          st = map->Remove(u.id);
+          points_in_map.erase(u.id);
+        }
+        if (!usable && u.kind != MapPointUpdate::Kind::kRemoved) ++out.map_points_ignored;
+      } else if (in_map) {
+        st = map->Move(u.id, u.position);
+      } else {
+        st = map->Insert(u.id, u.position);
+        points_in_map.insert(u.id);
       }
       if (!st.ok()) return Status::Internal("map update from SLAM rejected: " + st.message());
     }
@@ -506,6 +528,7 @@ RunRecord RunExperiment(const Config& base, const RunSpec& spec, const std::stri
   rec.metrics["frames"] = loop->frames;
   rec.metrics["keyframes"] = loop->keyframes;
   rec.metrics["map_points"] = static_cast<double>(loop->map_points);
+  rec.metrics["map_points_ignored"] = loop->map_points_ignored;
   rec.metrics["distance_m"] = loop->distance;
   rec.metrics["duration_s"] = loop->duration;
   rec.metrics["plan_fallbacks"] = loop->plan_fallbacks;

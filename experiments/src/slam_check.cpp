@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -23,47 +24,58 @@ constexpr double kSineAmplitude = 0.5;  // [rad]
 constexpr double kSineRate = 2.0;       // [rad/s]
 constexpr double kPitchedDown = std::numbers::pi / 4.0;
 
-sim::WorldOptions CheckWorld(double length, bool half_water) {
+// Water over y < water_edge from x = water_start on (none when water_edge is -inf).
+sim::WorldOptions CheckWorld(double length, double water_edge, double water_start) {
   sim::WorldOptions w;
-  w.name = half_water ? "slam_check_half_water" : "slam_check_grass";
+  w.name = "slam_check";
   w.seed = 7;
   w.bounds_min = {-kEndMargin, -kSideMargin};
   w.bounds_max = {length + kEndMargin, kSideMargin};
   w.terrain.kind = sim::TerrainKind::kRough;
   w.terrain.amplitude = 0.1;
   w.terrain.wavelength = 8.0;
-  if (half_water) {
+  if (water_edge > -kSideMargin) {
     sim::Region water;
     water.name = "water";
     water.surface = sim::SurfaceClass::kWater;
     water.priority = 1;
-    water.polygon = {{-kEndMargin, -kSideMargin}, {length + kEndMargin, -kSideMargin},
-                     {length + kEndMargin, 0.0}, {-kEndMargin, 0.0}};
+    water.polygon = {{water_start, -kSideMargin}, {length + kEndMargin, -kSideMargin},
+                     {length + kEndMargin, water_edge}, {water_start, water_edge}};
     w.regions = {water};
   }
   return w;
 }
 
+constexpr double kNoWater = -std::numeric_limits<double>::infinity();
+// water_dominated: from 10 m on (the map starts on grass), grass only beyond 1.5 m left of the
+// path, so water fills most of the view.
+constexpr double kDominatedEdge = 1.5;   // [m]
+constexpr double kDominatedStart = 10.0;  // [m]
+
 struct CaseSpec {
   double yaw = 0.0;
   double pitch = -1.0;  // < 0: the config's initial pitch
   bool sine = false;
-  bool half_water = false;
+  double water_edge = kNoWater;  // water over y < water_edge ...
+  double water_start = -kEndMargin;  // ... from x = water_start on
 };
 
 StatusOr<CaseSpec> Spec(const std::string& name) {
   if (name == "forward") return CaseSpec{};
-  if (name == "pitched_down") return CaseSpec{0.0, kPitchedDown, false, false};
-  if (name == "backward") return CaseSpec{std::numbers::pi, -1.0, false, false};
-  if (name == "yaw_sine") return CaseSpec{0.0, -1.0, true, false};
-  if (name == "half_water") return CaseSpec{0.0, -1.0, false, true};
-  return Status::InvalidArgument("slam-check: unknown case '" + name +
-                                 "' (forward, pitched_down, backward, yaw_sine, half_water)");
+  if (name == "pitched_down") return CaseSpec{0.0, kPitchedDown, false, kNoWater};
+  if (name == "backward") return CaseSpec{std::numbers::pi, -1.0, false, kNoWater};
+  if (name == "yaw_sine") return CaseSpec{0.0, -1.0, true, kNoWater};
+  if (name == "half_water") return CaseSpec{0.0, -1.0, false, 0.0};
+  if (name == "water_dominated")
+    return CaseSpec{0.0, -1.0, false, kDominatedEdge, kDominatedStart};
+  return Status::InvalidArgument(
+      "slam-check: unknown case '" + name +
+      "' (forward, pitched_down, backward, yaw_sine, half_water, water_dominated)");
 }
 
 StatusOr<SlamCheckResult> RunCase(const std::string& name, const CaseSpec& spec,
                                   const SensingSettings& settings, const SlamCheckOptions& o) {
-  StatusOr<sim::World> world = sim::World::Create(CheckWorld(o.length, spec.half_water));
+  StatusOr<sim::World> world = sim::World::Create(CheckWorld(o.length, spec.water_edge, spec.water_start));
   if (!world.ok()) return world.status();
   StatusOr<sim::Polyline> path = sim::Polyline::Create({{0.0, 0.0}, {o.length, 0.0}}, false);
   if (!path.ok()) return path.status();

@@ -1,7 +1,7 @@
 vantage_add_test(vantage_runner_tests
   SOURCES config_test.cpp results_test.cpp embedded_test.cpp experiment_test.cpp
           closed_loop_test.cpp regression_eval_test.cpp map_eval_test.cpp export_test.cpp
-          sweep_hardening_test.cpp
+          sweep_hardening_test.cpp slam_check_test.cpp
   LIBS vantage::experiments)
 
 # Issue 16, the runner's command line: duplicate run ids, an empty --out, errors in a sweep
@@ -73,3 +73,13 @@ add_test(NAME sweep_cli_axis_error_names_file_and_line
                  $<TARGET_FILE:vantage> ${_work})
 set_tests_properties(sweep_cli_axis_error_names_file_and_line PROPERTIES
   PASS_REGULAR_EXPRESSION "bad_axis\\.yaml:4: key 'sweep\\.horizon\\.lenght': [^\n]*horizon\\.lenght[^\n]*\nexit=2")
+
+# vantage slam-check end to end: the table header and a bad case name.
+add_test(NAME slam_check_cli_runs
+         COMMAND vantage slam-check --length 12 --segment 5 --cases forward)
+set_tests_properties(slam_check_cli_runs PROPERTIES
+  PASS_REGULAR_EXPRESSION "case\tframes\ttracked[^\n]*\nforward\t181\t")
+add_test(NAME slam_check_cli_bad_case
+         COMMAND sh -c "\"$0\" slam-check --cases sideways; echo exit=$?" $<TARGET_FILE:vantage>)
+set_tests_properties(slam_check_cli_bad_case PROPERTIES
+  PASS_REGULAR_EXPRESSION "unknown case 'sideways'[^\n]*\nexit=2")

@@ -15,13 +15,13 @@ namespace fs = std::filesystem;
 // A flat world, one surface everywhere, an 8 m straight path (optionally leaving the start
 // patch of grass into `background`).
 std::string WriteWorld(const std::string& name, const std::string& background, double grass_density,
-                       bool grass_start_patch) {
+                       bool grass_start_patch, bool distinctive = false) {
   const fs::path path = fs::temp_directory_path() / ("vantage_world_" + name + "_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream out(path);
   out << "world:\n  name: " << name << "\n  seed: 11\n  bounds: {min: [-15, -15], max: [25, 15]}\n"
       << "  background: " << background << "\n"
-      << "  surfaces:\n    grass: {density: " << grass_density << ", texture: [0.5, 1.0]}\n"
-      << "    textureless: {density: 0.3, texture: [0.05, 0.3]}\n"
+      << "  surfaces:\n    grass: {keypoint_density: " << grass_density << ", texture: [0.5, 1.0]"
+      << (distinctive ? ", descriptor: {prototypes: 1, spread: 0.5}" : "") << "}\n"
       << "  terrain: {type: flat}\n";
   if (grass_start_patch) {
     out << "  regions:\n    - {name: start, surface: grass, priority: 1, polygon: [[-15, -15], [7, -15], [7, 15], [-15, 15]]}\n";
@@ -43,8 +43,10 @@ RunRecord RunPas(const std::string& world, const std::vector<std::string>& extra
 }
 
 TEST(ClosedLoop, ApeIsSmallOnRichGroundAndGrowsAsDensityFalls) {
-  const std::string rich = WriteWorld("rich", "grass", 20.0, false);
-  const std::string sparse = WriteWorld("sparse", "grass", 6.0, false);
+  // Keypoints per 1000 px² at level 0: the default grass, and 40 % of it (still enough to
+  // initialise, > 500 keypoints, but no longer filling the budget).
+  const std::string rich = WriteWorld("rich", "grass", 3.26, false);
+  const std::string sparse = WriteWorld("sparse", "grass", 1.3, false);
   double rich_sum = 0.0, sparse_sum = 0.0;
   constexpr int kSeeds = 3;
   for (int seed = 0; seed < kSeeds; ++seed) {
@@ -64,7 +66,7 @@ TEST(ClosedLoop, ApeIsSmallOnRichGroundAndGrowsAsDensityFalls) {
 }
 
 TEST(ClosedLoop, ACameraStaringAtWaterLosesTracking) {
-  const std::string water = WriteWorld("water", "water", 20.0, true);  // grass until x = 7 m; the camera looks 1-10 m ahead, into the water
+  const std::string water = WriteWorld("water", "water", 3.26, true);  // grass until x = 7 m; the camera looks 1-10 m ahead, into the water
   const RunRecord r = RunPas(water, {}, 0);
   EXPECT_EQ(r.outcome, RunOutcome::kTrackingLost) << r.message;
   EXPECT_GT(r.failure_time, 0.5);  // it tracked on the grass first
@@ -73,10 +75,13 @@ TEST(ClosedLoop, ACameraStaringAtWaterLosesTracking) {
 }
 
 TEST(ClosedLoop, ZeroNoiseGivesNearZeroError) {
-  const std::string rich = WriteWorld("clean", "grass", 20.0, false);
+  // Distinctive descriptors: no false matches among look-alike grass patches either.
+  const std::string rich = WriteWorld("clean", "grass", 3.26, false, true);
   const RunRecord r = RunPas(rich,
-                          {"camera.pixel_noise_variance=0", "camera.depth_noise_coefficient=0",
-                           "camera.wrong_association_fraction=0"},
+                          {"camera.pixel_noise_persistent=0", "camera.pixel_noise_frame=0",
+                           "camera.disparity_noise_persistent=0", "camera.disparity_noise_frame=0",
+                           "camera.disparity_step=0", "camera.descriptor_flip=0",
+                           "camera.exposure_time=0"},
                           0);
   ASSERT_EQ(r.outcome, RunOutcome::kOk) << r.message;
   EXPECT_LT(r.metrics.at("ape_rmse"), 1e-4);

@@ -7,7 +7,8 @@
 //   pitched_down   45° depression,
 //   backward       looking against the motion (yaw π),
 //   yaw_sine       yaw(t) = A sin(ω t) with A ω = 1 rad/s peak rate (A = 0.5 rad, ω = 2 rad/s),
-//   half_water     forward, over ground that is water on the right half (y < 0).
+//   half_water     forward, over ground that is water on the right half (y < 0),
+//   water_dominated  forward, from 10 m on water everywhere but beyond 1.5 m left of the path.
 // No planner runs; the gimbal holds (or sweeps) its command. The SLAM never sees ground truth;
 // drift is RPE (translation part, delta `segment` m along the true path, evo's pairing) between
 // its trajectory (keyframe-relative, as ORB-SLAM2 saves it) and the true camera poses.
@@ -29,8 +30,8 @@ struct SlamCheckOptions {
   double length = 100.0;   // [m] straight path along +x
   double segment = 10.0;   // [m] RPE segment length
   std::uint64_t seed = 1;  // sensor noise and vibration (the world has its own seed)
-  std::vector<std::string> cases = {"forward", "pitched_down", "backward", "yaw_sine",
-                                    "half_water"};
+  std::vector<std::string> cases = {"forward",  "pitched_down", "backward",
+                                    "yaw_sine", "half_water",   "water_dominated"};
   bool IsValid(std::string* error) const;
 };
 

@@ -1,0 +1,56 @@
+// The mechanisms issue 12 asks the sensing + SLAM to show, on the slam-check path (30 m).
+#include <gtest/gtest.h>
+
+#include "vantage/experiments/experiment.h"
+#include "vantage/experiments/slam_check.h"
+
+namespace vantage {
+namespace {
+
+std::vector<SlamCheckResult> Check(const std::vector<std::string>& cases) {
+  StatusOr<Config> c = LoadExperimentConfig("", {});
+  EXPECT_TRUE(c.ok()) << c.status().ToString();
+  SlamCheckOptions o;
+  o.length = 30.0;
+  o.cases = cases;
+  StatusOr<std::vector<SlamCheckResult>> r = RunSlamCheck(*c, o);
+  EXPECT_TRUE(r.ok()) << r.status().ToString();
+  return r.ok() ? *r : std::vector<SlamCheckResult>{};
+}
+
+TEST(SlamCheck, GrassKeepsItsFeaturesPitchedDownAndWaterLosesTracking) {
+  const std::vector<SlamCheckResult> r = Check({"forward", "pitched_down", "water_dominated"});
+  ASSERT_EQ(r.size(), 3u);
+  const SlamCheckResult& forward = r[0];
+  const SlamCheckResult& down = r[1];
+  const SlamCheckResult& water = r[2];
+  // Rich grass: the whole path tracked, the budget nearly full.
+  EXPECT_FALSE(forward.lost);
+  EXPECT_GE(forward.mean_features, 800.0);
+  EXPECT_GE(forward.segments, 1);
+  // A camera pitched 45° down at grass keeps its keypoints (self-similar texture).
+  EXPECT_FALSE(down.lost);
+  EXPECT_GE(down.mean_features, 300.0);
+  // Water filling the view from 10 m on: tracking is lost there, or drifts more.
+  EXPECT_TRUE((water.lost && water.lost_at > 9.0) || water.drift_mean > forward.drift_mean)
+      << "lost " << water.lost << " at " << water.lost_at << " m, drift " << water.drift_mean
+      << " vs " << forward.drift_mean;
+  RecordProperty("forward_drift_percent", std::to_string(forward.drift_mean));
+  RecordProperty("pitched_down_drift_percent", std::to_string(down.drift_mean));
+}
+
+TEST(SlamCheck, BadOptionsAreErrors) {
+  StatusOr<Config> c = LoadExperimentConfig("", {});
+  ASSERT_TRUE(c.ok());
+  SlamCheckOptions o;
+  o.cases = {"sideways"};
+  StatusOr<std::vector<SlamCheckResult>> r = RunSlamCheck(*c, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("unknown case 'sideways'"), std::string::npos);
+  o = SlamCheckOptions{};
+  o.segment = 0.0;
+  EXPECT_FALSE(RunSlamCheck(*c, o).ok());
+}
+
+}  // namespace
+}  // namespace vantage
