@@ -213,12 +213,10 @@ int PoseOptimization(const SlamContext& ctx, const SlamMap& map, TrackedFrame* c
   return static_cast<int>(edges.size()) - bad;
 }
 
-void UpdateLocalMap(const SlamContext& ctx, SlamMap* map, TrackedFrame* cur, std::int64_t stamp,
-                    LocalMap* local) {
-  const SlamOptions& o = ctx.options;
-  auto& keyframes = map->keyframes();
-  // UpdateLocalKeyFrames: every keyframe observing a current match, voted by matches.
-  std::map<int, int> votes;
+// Calls f for the map point of every current match; matches whose point was culled meanwhile
+// are dropped (set to kNoPoint).
+template <typename F>
+void ForEachMatchedPoint(SlamMap* map, TrackedFrame* cur, F&& f) {
   for (MapPointId& id : cur->points) {
     if (id == kNoPoint) continue;
     const auto it = map->points().find(id);
@@ -226,8 +224,19 @@ void UpdateLocalMap(const SlamContext& ctx, SlamMap* map, TrackedFrame* cur, std
       id = kNoPoint;
       continue;
     }
-    for (const auto& [kf, keypoint] : it->second.observations) ++votes[kf];
+    f(it->second);
   }
+}
+
+void UpdateLocalMap(const SlamContext& ctx, SlamMap* map, TrackedFrame* cur, std::int64_t stamp,
+                    LocalMap* local) {
+  const SlamOptions& o = ctx.options;
+  auto& keyframes = map->keyframes();
+  // UpdateLocalKeyFrames: every keyframe observing a current match, voted by matches.
+  std::map<int, int> votes;
+  ForEachMatchedPoint(map, cur, [&](MapPointData& point) {
+    for (const auto& [kf, keypoint] : point.observations) ++votes[kf];
+  });
   local->keyframes.clear();
   local->points.clear();
   local->reference_keyframe = -1;
@@ -307,16 +316,10 @@ int SearchLocalPoints(const SlamContext& ctx, SlamMap* map, const LocalMap& loca
                       TrackedFrame* cur, std::int64_t stamp) {
   const SlamOptions& o = ctx.options;
   // Points already matched are visible and not searched again.
-  for (MapPointId& id : cur->points) {
-    if (id == kNoPoint) continue;
-    const auto it = map->points().find(id);
-    if (it == map->points().end()) {
-      id = kNoPoint;
-      continue;
-    }
-    ++it->second.visible;
-    it->second.seen_in_frame = stamp;
-  }
+  ForEachMatchedPoint(map, cur, [&](MapPointData& point) {
+    ++point.visible;
+    point.seen_in_frame = stamp;
+  });
   const Eigen::Isometry3d cw = cur->pose.CameraFromWorld();
   const Eigen::Vector3d center = cur->pose.Center();
   std::vector<InView> in_view;
