@@ -41,7 +41,7 @@ void RunPlanner(benchmark::State& state, std::shared_ptr<InformationMap> map,
     status = r.status;
     benchmark::DoNotOptimize(r);
   }
-  if (status != PlanStatus::kOk) state.SkipWithError(PlanStatusName(status));
+  if (status != PlanStatus::kOk) state.SkipWithError(std::string(vantage::Name(status)).c_str());
   state.counters["voxels"] = static_cast<double>(map->num_voxels());
 }
 

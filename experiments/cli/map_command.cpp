@@ -31,9 +31,9 @@ struct MapStatsArgs {
   double resolution = InformationMapOptions{}.resolution;
   // Default camera: above the plane's centre at a gimbal height of 1.5 m.
   std::string camera = "0,0,1.5";
-  std::string criterion = FisherCriterionName(FisherOptions{}.criterion);
-  std::string block = FisherBlockName(FisherOptions{}.block);
-  std::string model = MeasurementModelName(FisherOptions{}.model);
+  std::string criterion{vantage::Name(FisherOptions{}.criterion)};
+  std::string block{vantage::Name(FisherOptions{}.block)};
+  std::string model{vantage::Name(FisherOptions{}.model)};
   std::string export_dir;
 };
 
@@ -87,7 +87,7 @@ int ExportLayers(const InformationMap& map, const Eigen::Vector3d& camera, const
   for (InformationLayer layer :
        {InformationLayer::kFisher, InformationLayer::kDistribution, InformationLayer::kWeighted}) {
     const std::string path =
-        (std::filesystem::path(dir) / (std::string(InformationLayerName(layer)) + ".ot")).string();
+        (std::filesystem::path(dir) / (std::string(vantage::Name(layer)) + ".ot")).string();
     LayerExportSummary summary;
     const Status s = WriteLayerOcTree(map, layer, camera, path, &summary);
     if (!s.ok()) {
@@ -116,11 +116,18 @@ bool ReadMapStatsOptions(const MapStatsArgs& args, Eigen::Vector3d* camera,
     return false;
   }
   map_options->resolution = args.resolution;
-  const auto criterion = FisherCriterionFromName(args.criterion);
-  const auto block = FisherBlockFromName(args.block);
-  const auto model = MeasurementModelFromName(args.model);
+  const auto criterion = vantage::Parse<FisherCriterion>(args.criterion);
+  const auto block = vantage::Parse<FisherBlock>(args.block);
+  const auto model = vantage::Parse<MeasurementModel>(args.model);
   if (!criterion || !block || !model) {
-    std::cerr << "map-stats: unknown --criterion/--block/--model value\n";
+    std::cerr << "map-stats: "
+              << (!criterion ? "--criterion '" + args.criterion + "': expected one of " +
+                                   NameList<FisherCriterion>()
+                  : !block
+                      ? "--block '" + args.block + "': expected one of " + NameList<FisherBlock>()
+                      : "--model '" + args.model + "': expected one of " +
+                            NameList<MeasurementModel>())
+              << "\n";
     return false;
   }
   map_options->fisher.criterion = *criterion;
@@ -183,9 +190,9 @@ int RunMapStats(const MapStatsArgs& args) {
   std::cout << std::setprecision(6);
   std::cout << "information map (paper Sec. III)\n"
             << "  seed " << args.seed << ", resolution " << map.resolution() << " m, Fisher "
-            << MeasurementModelName(map_options.fisher.model) << "/"
-            << FisherCriterionName(map_options.fisher.criterion) << "/"
-            << FisherBlockName(map_options.fisher.block) << ", camera (" << camera.x() << ", "
+            << vantage::Name(map_options.fisher.model) << "/"
+            << vantage::Name(map_options.fisher.criterion) << "/"
+            << vantage::Name(map_options.fisher.block) << ", camera (" << camera.x() << ", "
             << camera.y() << ", " << camera.z() << ")\n"
             << "  points          " << map.num_points() << " (grass " << per_region[0]
             << ", textureless " << per_region[1] << ", clusters " << per_region[2] << ")\n"
@@ -224,10 +231,13 @@ void RegisterMapStatsCommand(CLI::App& app, ExitCode& exit_code) {
   cmd->add_option("--resolution", args->resolution, "Voxel edge length [m] (Table I: 0.4)")
       ->capture_default_str();
   cmd->add_option("--camera", args->camera, "Camera position x,y,z [m]")->capture_default_str();
-  cmd->add_option("--criterion", args->criterion, "Fisher criterion: trace|logdet|min_eigenvalue")
+  cmd->add_option("--criterion", args->criterion,
+                  "Fisher criterion: " + NameList<FisherCriterion>("|"))
       ->capture_default_str();
-  cmd->add_option("--block", args->block, "FIM block: full|position")->capture_default_str();
-  cmd->add_option("--model", args->model, "Measurement model: bearing|rgbd")->capture_default_str();
+  cmd->add_option("--block", args->block, "FIM block: " + NameList<FisherBlock>("|"))
+      ->capture_default_str();
+  cmd->add_option("--model", args->model, "Measurement model: " + NameList<MeasurementModel>("|"))
+      ->capture_default_str();
   cmd->add_option("--export-dir", args->export_dir,
                   "Write fisher.ot, distribution.ot, weighted.ot and layers.csv here");
   cmd->callback([args, &exit_code] { exit_code.value = RunMapStats(*args); });

@@ -67,7 +67,7 @@ std::string Title(Metric metric, const MetricSettings& s, PoseRelation relation,
                       PoseRelationDescription(relation) + " (" + PoseRelationUnit(relation) + ")";
   if (metric == Metric::kRpe) {
     title += std::string("\nfor delta = ") + Number(rpe.delta) + " (" +
-             DeltaUnitName(rpe.delta_unit) + ") using " +
+             std::string(vantage::Name(rpe.delta_unit)) + ") using " +
              (rpe.all_pairs ? "all pairs" : "consecutive pairs");
   }
   switch (AlignmentTypeOf(s)) {
@@ -136,9 +136,9 @@ void PrintJson(Metric metric, const MetricSettings& s, PoseRelation relation, co
   const ErrorStatistics& st = ev.result.stats;
   nlohmann::ordered_json j;
   j["metric"] = metric == Metric::kApe ? "ape" : "rpe";
-  j["pose_relation"] = PoseRelationName(relation);
+  j["pose_relation"] = vantage::Name(relation);
   j["unit"] = PoseRelationUnit(relation);
-  j["alignment"] = AlignmentTypeName(AlignmentTypeOf(s));
+  j["alignment"] = vantage::Name(AlignmentTypeOf(s));
   j["align_origin"] = s.align_origin;
   j["n_to_align"] = s.n_to_align;
   j["matched_poses"] = ev.num_matched;
@@ -150,7 +150,7 @@ void PrintJson(Metric metric, const MetricSettings& s, PoseRelation relation, co
   }
   if (metric == Metric::kRpe) {
     j["delta"] = JsonNumber(rpe.delta);
-    j["delta_unit"] = DeltaUnitName(rpe.delta_unit);
+    j["delta_unit"] = vantage::Name(rpe.delta_unit);
     j["all_pairs"] = rpe.all_pairs;
     j["pose_pairs"] = ev.result.pairs.size();
   }
@@ -197,9 +197,8 @@ Status Run(Metric metric, TrajectoryFormat format, const MetricSettings& s) {
       const std::filesystem::path out = std::filesystem::weakly_canonical(s.save_aligned, ec_out);
       const std::filesystem::path in = std::filesystem::weakly_canonical(*input, ec_in);
       if ((!ec_same && same_file) || (!ec_out && !ec_in && out == in)) {
-        return Status::InvalidArgument("--save-aligned " + s.save_aligned +
-                                       " is an input file (" + *input +
-                                       "); refusing to overwrite it");
+        return Status::InvalidArgument("--save-aligned " + s.save_aligned + " is an input file (" +
+                                       *input + "); refusing to overwrite it");
       }
     }
   }
@@ -232,7 +231,7 @@ Status Run(Metric metric, TrajectoryFormat format, const MetricSettings& s) {
 void AddFormatSubcommand(CLI::App& parent, Metric metric, TrajectoryFormat format,
                          const std::shared_ptr<MetricSettings>& settings, ExitCode& exit_code) {
   MetricSettings& s = *settings;
-  const std::string name = TrajectoryFormatName(format);
+  const std::string name{vantage::Name(format)};
   const char* ref_help = format == TrajectoryFormat::kEuroc
                              ? "reference: EuRoC state ground-truth CSV"
                              : "reference trajectory file";

@@ -46,7 +46,8 @@ void RecordLoopMetrics(const LoopResult& loop, AlignmentType alignment, RunRecor
   if (loop.estimate.size() >= 3) {
     EvaluationOptions ev;
     ev.alignment.type = alignment;
-    StatusOr<Evaluation> ape = EvaluateApe(loop.ground_truth, loop.estimate, ev, PoseRelation::kTranslationPart);
+    StatusOr<Evaluation> ape =
+        EvaluateApe(loop.ground_truth, loop.estimate, ev, PoseRelation::kTranslationPart);
     if (ape.ok()) {
       const ErrorStatistics& st = ape->result.stats;
       rec->metrics["ape_rmse"] = st.rmse;
@@ -61,7 +62,8 @@ void RecordLoopMetrics(const LoopResult& loop, AlignmentType alignment, RunRecor
       rec->message = "APE: " + ape.status().message();
     }
     ev.alignment.type = AlignmentType::kNone;
-    StatusOr<Evaluation> raw = EvaluateApe(loop.ground_truth, loop.estimate, ev, PoseRelation::kTranslationPart);
+    StatusOr<Evaluation> raw =
+        EvaluateApe(loop.ground_truth, loop.estimate, ev, PoseRelation::kTranslationPart);
     if (raw.ok()) rec->metrics["ape_unaligned_rmse"] = raw->result.stats.rmse;
   } else if (rec->outcome == RunOutcome::kOk) {
     rec->outcome = RunOutcome::kError;
@@ -69,7 +71,8 @@ void RecordLoopMetrics(const LoopResult& loop, AlignmentType alignment, RunRecor
   }
 }
 
-Status WriteRunArtifacts(const std::string& dir_name, const LoopResult& loop, const Config& config) {
+Status WriteRunArtifacts(const std::string& dir_name, const LoopResult& loop,
+                         const Config& config) {
   const fs::path dir(dir_name);
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -81,7 +84,8 @@ Status WriteRunArtifacts(const std::string& dir_name, const LoopResult& loop, co
     csv.precision(17);
     csv << "time,distance,commanded_yaw,yaw,pitch\n";
     for (const GimbalLogRow& g : loop.gimbal_log) {
-      csv << g.time << "," << g.distance << "," << g.commanded_yaw << "," << g.yaw << "," << g.pitch << "\n";
+      csv << g.time << "," << g.distance << "," << g.commanded_yaw << "," << g.yaw << "," << g.pitch
+          << "\n";
     }
     st = WriteFileAtomically((dir / "gimbal.csv").string(), csv.str());
   }
@@ -108,7 +112,7 @@ Status WriteRunArtifacts(const std::string& dir_name, const LoopResult& loop, co
     csv.precision(17);
     csv << "frame,time,status,features,matches,inliers,keyframe\n";
     for (const TrackResult& t : loop.tracking) {
-      csv << t.frame_index << "," << t.time << "," << TrackStatusName(t.status) << ","
+      csv << t.frame_index << "," << t.time << "," << vantage::Name(t.status) << ","
           << t.num_features << "," << t.num_matches << "," << t.num_inliers << ","
           << (t.is_keyframe ? 1 : 0) << "\n";
     }

@@ -6,15 +6,8 @@
 
 #include "vantage/common/enum_names.h"
 #include "vantage/experiments/experiment.h"
-#include "vantage/planning/enum_names.h"
 
 namespace vantage {
-
-// The alignments a configuration may ask for (evo's -a; kScaleOnly is not offered).
-constexpr std::array<EnumName<AlignmentType>, 3> EnumNames(AlignmentType) {
-  return {{{AlignmentType::kNone, "none"}, {AlignmentType::kSe3, "se3"}, {AlignmentType::kSim3, "sim3"}}};
-}
-
 namespace internal {
 namespace {
 
@@ -58,7 +51,10 @@ const OptionSchema<ExperimentKeys>& ExperimentSchema() {
                 .lo = 0.1, .hi = 100.0},
                &O::planning_rate)
           .Add({.key = "experiment.ape_alignment", .doc = "APE alignment of estimate to ground truth"},
-               &O::alignment);
+               &O::alignment)
+          // evo's -a/-s; scale-only alignment is not offered (an RGB-D estimate has metric scale).
+          .Require({"experiment.ape_alignment"}, "must be none, se3 or sim3",
+                   [](const O& o) { return o.alignment != AlignmentType::kScaleOnly; });
   return s;
 }
 
@@ -158,8 +154,9 @@ const OptionSchema<sim::SimulatorOptions>& SimulatorSchema() {
       OptionSchema<sim::ImageObserverOptions>().Include(&sim::ImageObserverOptions::render, render);
   static const OptionSchema<O> s =
       OptionSchema<O>()
+          // At most the gimbal's control rate (sim::GimbalOptions, 100 Hz): one frame per step.
           .Add({.key = "camera.rate", .unit = "Hz", .doc = "frame rate (a typical RGB-D rate)",
-                .lo = 1.0, .hi = 120.0},
+                .lo = 1.0, .hi = sim::GimbalOptions{}.control_rate},
                &O::camera_rate)
           .Include(&O::robot, robot)
           .Include(&O::observer, ObserverSchema())

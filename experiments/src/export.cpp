@@ -35,7 +35,7 @@ StatusOr<ExportSummary> ExportRun(const Config& config, const ExportOptions& opt
     summary.final_camera = view.camera_pose.translation();
     for (InformationLayer layer : {InformationLayer::kFisher, InformationLayer::kDistribution,
                                    InformationLayer::kWeighted}) {
-      const std::string name = std::string("map_") + InformationLayerName(layer) + ".ot";
+      const std::string name = "map_" + std::string(vantage::Name(layer)) + ".ot";
       VANTAGE_RETURN_IF_ERROR(
           WriteLayerOcTree(*view.map, layer, summary.final_camera, (run_dir / name).string()));
     }
@@ -48,15 +48,16 @@ StatusOr<ExportSummary> ExportRun(const Config& config, const ExportOptions& opt
       const int index = f.observation.frame.index;
       if (index % options.frames_every != 0) return Status::Ok();
       if (!tum) {
-        StatusOr<sim::TumRgbdWriter> w = sim::TumRgbdWriter::Create(
-            (run_dir / "tum_rgbd").string(), s.options().observer.intrinsics, s.options().camera_rate);
+        StatusOr<sim::TumRgbdWriter> w =
+            sim::TumRgbdWriter::Create((run_dir / "tum_rgbd").string(),
+                                       s.options().observer.intrinsics, s.options().camera_rate);
         if (!w.ok()) return w.status();
         tum.emplace(std::move(*w));
       }
       if (f.image) return tum->Add(f.observation.frame.time, *f.image, f.T_world_camera);
       if (!renderer) {
-        StatusOr<sim::Renderer> r =
-            sim::Renderer::Create(&s.world(), s.options().images.render, s.options().observer, s.options().seed);
+        StatusOr<sim::Renderer> r = sim::Renderer::Create(&s.world(), s.options().images.render,
+                                                          s.options().observer, s.options().seed);
         if (!r.ok()) return r.status();
         renderer.emplace(std::move(*r));
       }

@@ -5,7 +5,6 @@
 #include <set>
 
 #include "vantage/experiments/planner_options.h"
-#include "vantage/planning/enum_names.h"
 #include "vantage/planning/planners.h"
 #include "vantage/solvers/registry.h"
 
@@ -32,15 +31,18 @@ constexpr int kMaxUsvYaws = 3600;
 // MST landing points per cycle (the paper: 500).
 constexpr int kMaxMstSamples = 100000;
 
+}  // namespace
+
 const OptionSchema<SamplingOptions>& SamplingSchema() {
   using O = SamplingOptions;
   static const OptionSchema<O> s =
       OptionSchema<O>()
           .Add({.key = "sampling.p_min", .unit = "m",
-                .doc = "radius of the innermost sample circle P_min (Table I)"},
+                .doc = "radius of the innermost sample circle P_min (Table I)", .lo = 0.0,
+                .lo_open = true},
                &O::min_radius)
           .Add({.key = "sampling.delta_d", .unit = "m",
-                .doc = "radial distance between circles Δd (Table I)"},
+                .doc = "radial distance between circles Δd (Table I)", .lo = 0.0, .lo_open = true},
                &O::radius_step)
           .Add({.key = "sampling.n_ap", .doc = "anchor points N_AP: circles i = 0..N_AP (Table I)",
                 .lo = 0, .hi = kMaxAnchorPoints},
@@ -49,12 +51,25 @@ const OptionSchema<SamplingOptions>& SamplingSchema() {
                 .lo = 2, .hi = kMaxSamplesPerCircle},
                &O::num_samples)
           .Add({.key = "sampling.delta_theta_deg", .unit = "deg",
-                .doc = "angle between samples Δθ (Table I)", .scale = kDegToRad},
+                .doc = "angle between samples Δθ (Table I)", .lo = 0.0, .hi = 180.0,
+                .scale = kDegToRad, .lo_open = true},
                &O::angle_step)
           .Add({.key = "sampling.theta_max_deg", .unit = "deg",
                 .doc = "half-angle θ_max of the sampled sector (the paper: 180; ablation)",
                 .lo = 0.0, .hi = 180.0, .scale = kDegToRad},
-               &O::sector_half_angle);
+               &O::sector_half_angle)
+          .Require({"sampling.n_sp"}, "N_SP must be even (samples symmetric about the motion)",
+                   [](const O& o) { return o.num_samples % 2 == 0; })
+          .Require({"sampling.n_sp", "sampling.delta_theta_deg"}, "N_SP/2 · Δθ must be <= 180°",
+                   [](const O& o) {
+                     return (o.num_samples / 2) * o.angle_step <=
+                            std::numbers::pi + kSamplingAngleSlack;
+                   })
+          .Require({"sampling.theta_max_deg", "sampling.delta_theta_deg"},
+                   "θ_max must be >= Δθ (a sample on each side of the motion direction)",
+                   [](const O& o) {
+                     return o.sector_half_angle >= o.angle_step * (1.0 - kSamplingAngleSlack);
+                   });
   return s;
 }
 
@@ -63,10 +78,10 @@ const OptionSchema<GainOptions>& GainSchema() {
   static const OptionSchema<O> s =
       OptionSchema<O>()
           .Add({.key = "gain.d_n", .unit = "m",
-                .doc = "neighbourhood radius d_n of Eq. 12 (not in the paper: 2 voxels)"},
+                .doc = "neighbourhood radius d_n of Eq. 12 (not in the paper: 2 voxels)", .lo = 0.0},
                &O::neighborhood_radius)
           .Add({.key = "gain.motion_penalty",
-                .doc = "κ in λ_d = κ·(Σ I)/π (Eq. 11; κ = 1 is the paper's λ_d)"},
+                .doc = "κ in λ_d = κ·(Σ I)/π (Eq. 11; κ = 1 is the paper's λ_d)", .lo = 0.0},
                &O::motion_penalty)
           .Add({.key = "gain.penalty",
                 .doc = "which I λ_d reads: the sample's S, the circle mean or the cycle's mean"},
@@ -75,7 +90,7 @@ const OptionSchema<GainOptions>& GainSchema() {
                 .doc = "gain normalisation: none or divide by the largest Σ I"},
                &O::normalization)
           .Add({.key = "gain.surface_search_radius", .unit = "m",
-                .doc = "radius searched for the surface below a sample point"},
+                .doc = "radius searched for the surface below a sample point", .lo = 0.0},
                &O::surface_search_radius)
           .Add({.key = "gain.layer",
                 .doc = "map layer summed by the gain: I^F, I^D or I = I^D·I^F (Eq. 9; Fig. 7)"},
@@ -83,23 +98,29 @@ const OptionSchema<GainOptions>& GainSchema() {
   return s;
 }
 
+namespace {
+
 const OptionSchema<GimbalOptions>& PlannerGimbalSchema() {
   using O = GimbalOptions;
   // The planner's joint limits (the simulated gimbal's come from the world file).
   static const OptionSchema<O> s =
       OptionSchema<O>()
           .Add({.key = "planner.min_yaw_deg", .unit = "deg", .doc = "planner's lower yaw limit",
-                .scale = kDegToRad},
+                .lo = -180.0, .hi = 180.0, .scale = kDegToRad},
                &O::min_yaw)
           .Add({.key = "planner.max_yaw_deg", .unit = "deg", .doc = "planner's upper yaw limit",
-                .scale = kDegToRad},
+                .lo = -180.0, .hi = 180.0, .scale = kDegToRad},
                &O::max_yaw)
           .Add({.key = "planner.min_pitch_deg", .unit = "deg",
-                .doc = "planner's lower pitch limit", .scale = kDegToRad},
+                .doc = "planner's lower pitch limit", .lo = -90.0, .hi = 90.0, .scale = kDegToRad},
                &O::min_pitch)
           .Add({.key = "planner.max_pitch_deg", .unit = "deg",
-                .doc = "planner's upper pitch limit", .scale = kDegToRad},
-               &O::max_pitch);
+                .doc = "planner's upper pitch limit", .lo = -90.0, .hi = 90.0, .scale = kDegToRad},
+               &O::max_pitch)
+          .Require({"planner.min_yaw_deg", "planner.max_yaw_deg"}, "min must be <= max",
+                   [](const O& o) { return o.min_yaw <= o.max_yaw; })
+          .Require({"planner.min_pitch_deg", "planner.max_pitch_deg"}, "min must be <= max",
+                   [](const O& o) { return o.min_pitch <= o.max_pitch; });
   return s;
 }
 
@@ -188,10 +209,12 @@ const OptionSchema<PlannerCommonOptions>& PlannerCommonSchema() {
           .Include(&O::gain, GainSchema())
           .Include(&O::gimbal, PlannerGimbalSchema())
           .Add({.key = "planner.fallback_distance", .unit = "m",
-                .doc = "distance of the fallback (and PAS/USV) landing point from the camera"},
+                .doc = "distance of the fallback (and PAS/USV) landing point from the camera",
+                .lo = 0.0, .lo_open = true},
                &O::fallback_distance)
           .Add({.key = "planner.prediction_time_step", .unit = "s",
-                .doc = "time step of the constant-velocity prediction (without future positions)"},
+                .doc = "time step of the constant-velocity prediction (without future positions)",
+                .lo = 0.0, .lo_open = true},
                &O::prediction_time_step);
   return s;
 }
@@ -217,12 +240,15 @@ const OptionSchema<UsvOptions>& UsvSchema() {
                 .lo = 1, .hi = kMaxUsvYaws},
                &O::num_yaws)
           .Add({.key = "usv.horizontal_fov_deg", .unit = "deg",
-                .doc = "horizontal field of view USV scores (Table I)", .scale = kDegToRad},
+                .doc = "horizontal field of view USV scores (Table I)", .lo = 0.0, .hi = 360.0,
+                .scale = kDegToRad, .lo_open = true},
                &O::horizontal_fov)
           .Add({.key = "usv.vertical_fov_deg", .unit = "deg",
-                .doc = "vertical field of view USV scores (Table I)", .scale = kDegToRad},
+                .doc = "vertical field of view USV scores (Table I)", .lo = 0.0, .hi = 180.0,
+                .scale = kDegToRad, .lo_open = true},
                &O::vertical_fov)
-          .Add({.key = "usv.max_range", .unit = "m", .doc = "range USV scores (Table I)"},
+          .Add({.key = "usv.max_range", .unit = "m", .doc = "range USV scores (Table I)",
+                .lo = 0.0, .lo_open = true},
                &O::max_range);
   return s;
 }
@@ -236,7 +262,8 @@ const OptionSchema<MstOptions>& MstSchema() {
           .Add({.key = "mst.num_samples", .doc = "random landing points per cycle (Sec. V-C)",
                 .lo = 1, .hi = kMaxMstSamples},
                &O::num_samples)
-          .Add({.key = "mst.max_distance", .unit = "m", .doc = "sampling radius (Sec. V-C)"},
+          .Add({.key = "mst.max_distance", .unit = "m", .doc = "sampling radius (Sec. V-C)",
+                .lo = 0.0, .lo_open = true},
                &O::max_distance);
   return s;
 }
@@ -260,7 +287,8 @@ const OptionSchema<IglovOptions>& IglovSchema() {
                 .doc = "gradient (the paper: ascent from the best sample) or exact roots"},
                &B::method)
           .Add({.key = "polynomial.best_point_window", .unit = "Δθ",
-                .doc = "search ± this many sample spacings around each circle's best sample"},
+                .doc = "search ± this many sample spacings around each circle's best sample",
+                .lo = 0.0},
                &B::search_half_width)
           .Add({.key = "polynomial.best_circle",
                 .doc = "circle of the largest fitted value (the paper) or of the best sample"},
@@ -270,9 +298,11 @@ const OptionSchema<IglovOptions>& IglovSchema() {
           .Add({.key = "horizon.length", .doc = "receding-horizon steps L (Table I)", .lo = 1,
                 .hi = kMaxHorizon},
                &H::horizon_length)
-          .Add({.key = "horizon.lambda_info", .doc = "weight of the information term λ_info (Table I)"},
+          .Add({.key = "horizon.lambda_info",
+                .doc = "weight of the information term λ_info (Table I)", .lo = 0.0},
                &H::lambda_info)
-          .Add({.key = "horizon.lambda_smo", .doc = "weight of the smoothness term λ_smo (Table I)"},
+          .Add({.key = "horizon.lambda_smo",
+                .doc = "weight of the smoothness term λ_smo (Table I)", .lo = 0.0},
                &H::lambda_smo)
           .Add({.key = "horizon.variables",
                 .doc = "angle (on the fixed circle) or angle-radius (interpolated circles)"},

@@ -9,7 +9,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "vantage/common/options.h"
 #include "vantage/experiments/experiment.h"
+#include "vantage/experiments/planner_options.h"
 
 namespace vantage {
 namespace {
@@ -72,10 +74,40 @@ bool RegressionEvalOptions::IsValid(std::string* error) const {
   return true;
 }
 
+namespace {
+
+// The scalar keys of the evaluation; sampling.* and gain.* are the planners' declarations
+// (planner_options.h), so both read them with the same ranges and requirements.
+const OptionSchema<RegressionEvalOptions>& RegressionSchema() {
+  using O = RegressionEvalOptions;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "regression.radius", .unit = "m",
+                .doc = "radius of the one evaluated circle; 0 = the circles regression.circles "
+                       "names",
+                .lo = 0.0, .hi = 100.0},
+               &O::radius)
+          .Add({.key = "regression.theta_range_deg", .unit = "deg",
+                .doc = "half-range A of the fitted θ interval (180: the sampling's whole range)",
+                .lo = 1.0, .hi = 180.0, .scale = kDegToRad},
+               &O::theta_range)
+          .Add({.key = "regression.dense_step", .unit = "rad",
+                .doc = "step of the dense evaluation of the true gain", .lo = 1e-4, .hi = 0.1},
+               &O::dense_step)
+          .Add({.key = "polynomial.fit",
+                .doc = "qr (scaled Vandermonde, stable) or normal (Eq. 16 as written)"},
+               &O::fit)
+          .Include(&O::sampling, SamplingSchema())
+          .Include(&O::gain, GainSchema());
+  return s;
+}
+
+}  // namespace
+
 StatusOr<RegressionEvalOptions> ReadRegressionEvalOptions(const Config& c) {
   RegressionEvalOptions o;
-  auto where = [&c](const std::string& key, const std::string& why) {
-    return Status::InvalidArgument(c.Where(key) + ": key '" + key + "': " + why);
+  auto where = [&c](const std::string& key, const std::string& problem) {
+    return Status::InvalidArgument(c.Where(key) + ": key '" + key + "': " + problem);
   };
   StatusOr<std::vector<double>> distances = c.GetDoubleList("regression.distances");
   if (!distances.ok()) return distances.status();
@@ -95,56 +127,13 @@ StatusOr<RegressionEvalOptions> ReadRegressionEvalOptions(const Config& c) {
   StatusOr<std::string> circles = c.GetChoice("regression.circles", {"middle", "all"});
   if (!circles.ok()) return circles.status();
   o.all_circles = *circles == "all";
-  StatusOr<double> radius = c.GetDouble("regression.radius", 0.0, 100.0);
-  if (!radius.ok()) return radius.status();
-  o.radius = *radius;
-  StatusOr<double> range = c.GetDouble("regression.theta_range_deg", 1.0, 180.0);
-  if (!range.ok()) return range.status();
-  o.theta_range = *range * kDegToRad;
-  StatusOr<double> dense = c.GetDouble("regression.dense_step", 1e-4, 0.1);
-  if (!dense.ok()) return dense.status();
-  o.dense_step = *dense;
-  StatusOr<std::string> fit = c.GetChoice("polynomial.fit", {"qr", "normal"});
-  if (!fit.ok()) return fit.status();
-  o.fit = *fit == "normal" ? PolynomialFitMethod::kNormalEquations : PolynomialFitMethod::kScaledQr;
-
-  struct RealKey {
-    const char* key;
-    double lo, hi;
-    double* target;
-  };
-  double delta_theta_deg = 0.0;
-  for (const RealKey& k :
-       std::vector<RealKey>{{"sampling.p_min", 0.01, 100.0, &o.sampling.min_radius},
-                            {"sampling.delta_d", 0.001, 100.0, &o.sampling.radius_step},
-                            {"sampling.delta_theta_deg", 0.01, 180.0, &delta_theta_deg},
-                            {"gain.d_n", 0.001, 100.0, &o.gain.neighborhood_radius},
-                            {"gain.motion_penalty", 0.0, 100.0, &o.gain.motion_penalty}}) {
-    StatusOr<double> v = c.GetDouble(k.key, k.lo, k.hi);
-    if (!v.ok()) return v.status();
-    *k.target = *v;
-  }
-  o.sampling.angle_step = delta_theta_deg * kDegToRad;
-  StatusOr<std::int64_t> n_ap = c.GetInt("sampling.n_ap", 0, 1000);
-  if (!n_ap.ok()) return n_ap.status();
-  o.sampling.num_anchor_points = static_cast<int>(*n_ap);
-  StatusOr<std::int64_t> n_sp = c.GetInt("sampling.n_sp", 2, 100000);
-  if (!n_sp.ok()) return n_sp.status();
-  o.sampling.num_samples = static_cast<int>(*n_sp);
+  VANTAGE_RETURN_IF_ERROR(RegressionSchema().Read(c, &o));
   o.gain.normalization = GainNormalization::kNone;  // normalised per circle below
-  StatusOr<std::string> layer = c.GetChoice("gain.layer", {"fisher", "distribution", "weighted"});
-  if (!layer.ok()) return layer.status();
-  o.gain.layer = *layer == "fisher"         ? InformationLayer::kFisher
-                 : *layer == "distribution" ? InformationLayer::kDistribution
-                                            : InformationLayer::kWeighted;
-
-  std::string why;
-  if (!o.IsValid(&why)) {
-    // Name the key the message starts with, and where it was set.
-    std::string key = why.substr(0, why.find(' '));
-    if (!key.empty() && key.back() == ':') key.pop_back();
-    if (c.Has(key)) return Status::InvalidArgument(c.Where(key) + ": " + why);
-    return Status::InvalidArgument(why);
+  // What the schema does not check: the lists (intervals > 0, enough samples per degree).
+  std::string problem;
+  if (!o.IsValid(&problem)) {
+    return Status::InvalidArgument(c.Where("regression.degrees") + ": keys 'regression.degrees', "
+                                   "'regression.intervals_deg': " + problem);
   }
   return o;
 }
@@ -184,10 +173,10 @@ Status EvaluateRegressionAt(const InformationMap& map, const RegressionLocation&
     // Normalise by the largest dense information sum on this circle.
     const double max_info = dense.MaxInformation();
     if (!(max_info > 0.0)) {
-      const std::string why = location.name + ": no information on the circle of radius " +
-                              FormatDouble(one.min_radius) + " m (empty map there)";
-      if (circles.size() == 1) return Status::FailedPrecondition(why);
-      if (first_empty.empty()) first_empty = why;
+      const std::string empty = location.name + ": no information on the circle of radius " +
+                                FormatDouble(one.min_radius) + " m (empty map there)";
+      if (circles.size() == 1) return Status::FailedPrecondition(empty);
+      if (first_empty.empty()) first_empty = empty;
       if (skipped != nullptr) {
         skipped->push_back(location.name + ": r = " + FormatDouble(one.min_radius) + " m");
       }

@@ -185,3 +185,65 @@ TEST(OptionSchema, DescribeShowsDefaultsAsWritten) {
 
 }  // namespace
 }  // namespace vantage
+
+namespace vantage {
+namespace {
+
+struct Limits {
+  double min = 0.0;  // [rad]
+  double max = 1.0;  // [rad]
+  double step = 0.1;
+};
+struct Holder {
+  Limits limits;
+};
+
+const OptionSchema<Holder>& LimitsSchema() {
+  static const OptionSchema<Limits> limits =
+      OptionSchema<Limits>()
+          .Add({.key = "lim.min_deg", .unit = "deg", .doc = "lower", .scale = kDegToRad}, &Limits::min)
+          .Add({.key = "lim.max_deg", .unit = "deg", .doc = "upper", .scale = kDegToRad}, &Limits::max)
+          .Add({.key = "lim.step", .doc = "a step", .lo = 0.0, .lo_open = true}, &Limits::step)
+          .Require({"lim.min_deg", "lim.max_deg"}, "min <= max",
+                   [](const Limits& l) { return l.min <= l.max; });
+  static const OptionSchema<Holder> s = OptionSchema<Holder>().Include(&Holder::limits, limits);
+  return s;
+}
+
+TEST(OptionSchema, OpenLowerBoundExcludesItsValue) {
+  std::map<std::string, std::string> zero = {{"lim.step", "0"}};
+  Holder h;
+  const Status st = LimitsSchema().Read(MapOptionSource(zero, "t.yaml:3"), &h);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.message(), "t.yaml:3: key 'lim.step': 0 is out of range (0, inf]");
+  std::map<std::string, std::string> small = {{"lim.step", "1e-9"}};
+  ASSERT_TRUE(LimitsSchema().Read(MapOptionSource(small, "t.yaml:3"), &h).ok());
+  EXPECT_EQ(h.limits.step, 1e-9);
+  const std::vector<OptionInfo> info = LimitsSchema().Describe();
+  ASSERT_EQ(info.size(), 3u);
+  EXPECT_EQ(info[2].range, "(0, inf]");
+}
+
+TEST(OptionSchema, RequirementNamesItsKeysValuesAndWhereSet) {
+  // Included with its fields; the message shows the values as written (degrees) and the place
+  // of the last key the source sets.
+  std::map<std::string, std::string> crossed = {{"lim.min_deg", "30"}, {"lim.max_deg", "10"}};
+  Holder h;
+  const Status st = LimitsSchema().Read(MapOptionSource(crossed, "--set"), &h);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.message(), "--set: keys 'lim.min_deg' = 30, 'lim.max_deg' = 10: min <= max");
+  // One key set, crossing the other's default (1 rad = 57.3°): the message still names both.
+  std::map<std::string, std::string> one = {{"lim.min_deg", "60"}};
+  const Status st1 = LimitsSchema().Read(MapOptionSource(one, "a.yaml:9"), &h);
+  ASSERT_FALSE(st1.ok());
+  EXPECT_NE(st1.message().find("a.yaml:9: keys 'lim.min_deg' = 60, 'lim.max_deg' = 57.2957795131"),
+            std::string::npos)
+      << st1.message();
+  // A valid pair passes and is stored in radians.
+  std::map<std::string, std::string> ok = {{"lim.min_deg", "-10"}, {"lim.max_deg", "10"}};
+  ASSERT_TRUE(LimitsSchema().Read(MapOptionSource(ok, "--set"), &h).ok());
+  EXPECT_NEAR(h.limits.max, 10 * kDegToRad, 1e-15);
+}
+
+}  // namespace
+}  // namespace vantage

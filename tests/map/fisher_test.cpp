@@ -180,7 +180,7 @@ TEST(FisherInformation, BearingClosedFormMatchesMatrixCriteria) {
         o.bearing_sigma = 0.5;
         const double expected = EvaluateFisherCriterion(o, FisherMatrix(o, R, camera, p));
         EXPECT_NEAR(FisherInformation(o, camera, p), expected, 1e-9 * (1 + expected))
-            << FisherCriterionName(c) << " " << FisherBlockName(block);
+            << vantage::Name(c) << " " << vantage::Name(block);
       }
     }
   }
@@ -287,15 +287,15 @@ TEST(FisherOptions, ValidationNamesTheField) {
 TEST(FisherNames, RoundTrip) {
   for (FisherCriterion c :
        {FisherCriterion::kTrace, FisherCriterion::kLogDet, FisherCriterion::kMinEigenvalue}) {
-    EXPECT_EQ(FisherCriterionFromName(FisherCriterionName(c)), c);
+    EXPECT_EQ(vantage::Parse<FisherCriterion>(vantage::Name(c)), c);
   }
   for (FisherBlock b : {FisherBlock::kFull, FisherBlock::kPosition}) {
-    EXPECT_EQ(FisherBlockFromName(FisherBlockName(b)), b);
+    EXPECT_EQ(vantage::Parse<FisherBlock>(vantage::Name(b)), b);
   }
   for (MeasurementModel m : {MeasurementModel::kBearing, MeasurementModel::kRgbd}) {
-    EXPECT_EQ(MeasurementModelFromName(MeasurementModelName(m)), m);
+    EXPECT_EQ(vantage::Parse<MeasurementModel>(vantage::Name(m)), m);
   }
-  EXPECT_FALSE(FisherCriterionFromName("det").has_value());
+  EXPECT_FALSE(vantage::Parse<FisherCriterion>("det").has_value());
 }
 
 // ---- the release's computation (infomation_cal.cpp) ------------------------------------------
@@ -373,7 +373,7 @@ TEST(ReleaseFisher, UncertaintyModelAtTheDistanceWhereQzIsIsotropic) {
             1e-3);
   for (FisherComputation c : {FisherComputation::kPaper, FisherComputation::kRelease,
                               FisherComputation::kReleaseUncertainty}) {
-    EXPECT_EQ(FisherComputationFromName(FisherComputationName(c)), c);
+    EXPECT_EQ(vantage::Parse<FisherComputation>(vantage::Name(c)), c);
   }
   FisherOptions rgbd_release;
   rgbd_release.model = MeasurementModel::kRgbd;

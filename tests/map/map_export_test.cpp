@@ -64,7 +64,7 @@ TEST(LayerOcTree, RoundTripThroughOctomapReader) {
   const std::filesystem::path dir = TempDir("ot");
   for (InformationLayer layer :
        {InformationLayer::kFisher, InformationLayer::kDistribution, InformationLayer::kWeighted}) {
-    const std::string path = (dir / (std::string(InformationLayerName(layer)) + ".ot")).string();
+    const std::string path = (dir / (std::string(vantage::Name(layer)) + ".ot")).string();
     LayerExportSummary summary;
     ASSERT_TRUE(WriteLayerOcTree(map, layer, camera, path, &summary).ok());
     EXPECT_EQ(summary.num_voxels, map.num_voxels());

@@ -109,7 +109,7 @@ TEST(Ape, ErrorsEqualEvosDirectionOnRealData) {
           tolerance = 1e-5;
           break;
       }
-      ASSERT_NEAR(ape->errors[i], expected, tolerance) << PoseRelationName(r) << " pose " << i;
+      ASSERT_NEAR(ape->errors[i], expected, tolerance) << vantage::Name(r) << " pose " << i;
     }
   }
 }
@@ -286,7 +286,7 @@ TEST(PoseRelation, NamesRoundTrip) {
   for (const PoseRelation r : {PoseRelation::kTranslationPart, PoseRelation::kRotationPart,
                                PoseRelation::kFullTransformation, PoseRelation::kRotationAngleRad,
                                PoseRelation::kRotationAngleDeg}) {
-    EXPECT_EQ(*ParsePoseRelation(PoseRelationName(r)), r);
+    EXPECT_EQ(*ParsePoseRelation(vantage::Name(r)), r);
   }
   EXPECT_FALSE(ParsePoseRelation("angle").ok());
   EXPECT_EQ(*ParseDeltaUnit("f"), DeltaUnit::kFrames);

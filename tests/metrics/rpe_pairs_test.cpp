@@ -34,7 +34,8 @@ StampedTrajectory OnXAxis(const std::vector<double>& xs) {
 // only relative angles R_iᵀ R_j = Rz(yaw_j − yaw_i) give the hand-computed pairs.
 StampedTrajectory Yaws(const std::vector<double>& yaws_deg) {
   StampedTrajectory t;
-  const Eigen::Matrix3d r0 = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d r0 =
+      Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   for (double y : yaws_deg) {
     Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
     p.linear() = r0 * Eigen::AngleAxisd(y * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -105,7 +106,7 @@ TEST(RpePairs, AngleDeltaRangeAsEvo) {
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_EQ(ParseDeltaUnit("d").value(), DeltaUnit::kDegrees);
   EXPECT_EQ(ParseDeltaUnit("r").value(), DeltaUnit::kRadians);
-  EXPECT_STREQ(DeltaUnitName(DeltaUnit::kDegrees), "deg");
+  EXPECT_EQ(vantage::Name(DeltaUnit::kDegrees), "deg");
 }
 
 TEST(RpeAllPairs, ErrorsClosedForm) {
@@ -170,7 +171,8 @@ TEST(RpeAllPairsRealData, AnglePairsSatisfyTheirDefinition) {
     }
     double sum = 0.0;
     for (std::size_t m = c[k].first; m < c[k].second; ++m) {
-      const double step = RotationAngle(t->poses[m].linear().transpose() * t->poses[m + 1].linear());
+      const double step =
+          RotationAngle(t->poses[m].linear().transpose() * t->poses[m + 1].linear());
       if (m + 1 == c[k].second) {
         EXPECT_LT(sum, delta);
       }
@@ -186,7 +188,8 @@ TEST(RpeAllPairsRealData, AnglePairsSatisfyTheirDefinition) {
   std::size_t expected = 0;
   for (std::size_t i = 0; i < 300; ++i) {
     for (std::size_t j = i + 1; j < 300; ++j) {
-      const double a = RotationAngle(prefix.poses[i].linear().transpose() * prefix.poses[j].linear());
+      const double a =
+          RotationAngle(prefix.poses[i].linear().transpose() * prefix.poses[j].linear());
       if (0.9 * delta <= a && a <= 1.1 * delta) ++expected;
     }
   }

@@ -5,7 +5,7 @@ vantage_add_test(vantage_planning_tests
   LIBS vantage::core)
 
 vantage_add_test(vantage_planning_factory_tests
-  SOURCES planner_factory_test.cpp planner_factory_layer_test.cpp
+  SOURCES planner_factory_test.cpp planner_factory_layer_test.cpp option_errors_test.cpp
   LIBS vantage::experiments)
 
 # The `vantage plan` CLI end to end: JSON records with the contract fields; bad files name the

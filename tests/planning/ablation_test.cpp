@@ -50,7 +50,7 @@ TEST(PenaltyReading, GainsOfEachReading) {
   EXPECT_NEAR(a.gains[1], 8, 1e-15);
   EXPECT_NEAR(b.gains[3], -m, 1e-15);
   EXPECT_NEAR(b.gains[5], 10 - m, 1e-15);
-  EXPECT_STREQ(PenaltyReadingName(PenaltyReading::kPerCircle), "per_circle");
+  EXPECT_EQ(vantage::Name(PenaltyReading::kPerCircle), "per_circle");
 }
 
 // One circle per step, F(θ) = 1 + 0.5 sin θ + 0.1·t (all > 0), F_ref = 2 + t.

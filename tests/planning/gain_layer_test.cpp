@@ -78,9 +78,9 @@ TEST(GainLayer, NeighborhoodSumOfEachLayerMatchesDirectQueries) {
       const double direct = DirectSum(map, keys, layers[l], camera, p, r);
       ASSERT_GT(direct, 0.0);
       EXPECT_NEAR(eager.NeighborhoodInformation(camera, p, r), direct, 1e-12 * direct)
-          << InformationLayerName(layers[l]);
+          << vantage::Name(layers[l]);
       EXPECT_NEAR(lazy.NeighborhoodInformation(camera, p, r), direct, 1e-12 * direct)
-          << InformationLayerName(layers[l]);
+          << vantage::Name(layers[l]);
       sums[l] = direct;
     }
     // The layers are genuinely different quantities here.
@@ -118,10 +118,10 @@ TEST(GainLayer, SampleGridUsesTheOptionsLayer) {
       const double direct =
           DirectSum(map, keys, layer, camera, grid.points[k], gain.neighborhood_radius);
       EXPECT_NEAR(grid.information[k], direct, 1e-12 * std::max(1.0, direct))
-          << InformationLayerName(layer) << " sample " << k;
+          << vantage::Name(layer) << " sample " << k;
       nonzero += direct > 0.0;
     }
-    EXPECT_GT(nonzero, 5) << InformationLayerName(layer);
+    EXPECT_GT(nonzero, 5) << vantage::Name(layer);
   }
 }
 

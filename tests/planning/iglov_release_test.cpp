@@ -102,9 +102,8 @@ TEST(IglovRelease, OffByOneShiftsTheGradientsByOnePosition) {
     std::vector<double> index(3, 0.0);
     ReleaseRefine(o, lines, step_lines, n, &seq, &index);
     // Expected lateral moves of positions 0..3 (0 = the previous, fixed point).
-    const std::vector<double> expected =
-        off_by_one ? std::vector<double>{3 * u, 1 * u, 2 * u, 0.0}
-                   : std::vector<double>{0.0, 3 * u, 1 * u, 2 * u};
+    const std::vector<double> expected = off_by_one ? std::vector<double>{3 * u, 1 * u, 2 * u, 0.0}
+                                                    : std::vector<double>{0.0, 3 * u, 1 * u, 2 * u};
     for (size_t k = 0; k < 4; ++k) {
       EXPECT_NEAR(seq[k].y(), expected[k], 1e-15) << "position " << k;
       EXPECT_EQ(seq[k].x(), 0.0);
@@ -204,7 +203,7 @@ TEST(IglovRelease, ReleaseNeverLooksBehindOnATwoRegionMap) {
   EXPECT_GT(std::abs(rp.yaw), pi / 2) << "paper: " << rp.message;
 
   for (IglovPreset preset : {IglovPreset::kRelease, IglovPreset::kReleaseFixed}) {
-    SCOPED_TRACE(IglovPresetName(preset));
+    SCOPED_TRACE(vantage::Name(preset));
     IglovOptions o;
     o.preset = preset;
     auto planner = CreateIglovPlanner(o, std::make_unique<testing::ProjectedGradientSolver>());
@@ -218,7 +217,7 @@ TEST(IglovRelease, ReleaseNeverLooksBehindOnATwoRegionMap) {
       }
       const PlanResult r = (*planner)->Plan(in);
       EXPECT_TRUE(r.status == PlanStatus::kOk || r.status == PlanStatus::kFallbackMotionDirection)
-          << PlanStatusName(r.status) << ": " << r.message;
+          << vantage::Name(r.status) << ": " << r.message;
       refined += cycle >= o.release.warmup_cycles && r.status == PlanStatus::kOk ? 1 : 0;
       EXPECT_GT(r.landing_point.x() - camera.x(), 1.0) << "cycle " << cycle << ": " << r.message;
       EXPECT_LT(std::abs(r.yaw), 1.2) << "cycle " << cycle;
@@ -244,9 +243,8 @@ TEST(IglovRelease, ColumnInformationIsTheSumOverFiveStackedVoxels) {
   const Eigen::Vector3d p(2.25, -0.55, 0.7);
   double expected = 0.0;
   for (int k = -2; k <= 2; ++k) {
-    map.ForEachVoxelWithin({2.2, -0.6, 0.2 + 0.4 * k}, 0.05, [&](const VoxelView& v) {
-      expected += map.Weighted(camera, v.key);
-    });
+    map.ForEachVoxelWithin({2.2, -0.6, 0.2 + 0.4 * k}, 0.05,
+                           [&](const VoxelView& v) { expected += map.Weighted(camera, v.key); });
   }
   ASSERT_GT(expected, 0.0);
   EXPECT_NEAR(local.ColumnInformation(camera, p, 1, 3), expected, 1e-12 * expected);

@@ -16,18 +16,6 @@ std::string FormatPoint(const Eigen::Vector3d& p) {
 
 }  // namespace
 
-const char* InformationLayerName(InformationLayer layer) {
-  switch (layer) {
-    case InformationLayer::kFisher:
-      return "fisher";
-    case InformationLayer::kDistribution:
-      return "distribution";
-    case InformationLayer::kWeighted:
-      return "weighted";
-  }
-  return "unknown";
-}
-
 bool InformationMapOptions::IsValid(std::string* error) const {
   if (!std::isfinite(resolution) || resolution <= 0.0) {
     if (error != nullptr) {

@@ -71,20 +71,6 @@ StatusOr<Sim3> UmeyamaAlignment(const Eigen::Matrix3Xd& source, const Eigen::Mat
   return result;
 }
 
-const char* AlignmentTypeName(AlignmentType type) {
-  switch (type) {
-    case AlignmentType::kNone:
-      return "none";
-    case AlignmentType::kSe3:
-      return "se3";
-    case AlignmentType::kSim3:
-      return "sim3";
-    case AlignmentType::kScaleOnly:
-      return "scale";
-  }
-  return "unknown";
-}
-
 bool AlignmentOptions::IsValid(std::string* error) const {
   if (n_to_align != -1 && n_to_align < 1) {
     if (error)

@@ -58,22 +58,6 @@ StatusOr<PoseRelation> ParsePoseRelation(std::string_view name) {
                                  "' (expected trans_part, rot_part, full, angle_rad, angle_deg)");
 }
 
-const char* PoseRelationName(PoseRelation relation) {
-  switch (relation) {
-    case PoseRelation::kTranslationPart:
-      return "trans_part";
-    case PoseRelation::kRotationPart:
-      return "rot_part";
-    case PoseRelation::kFullTransformation:
-      return "full";
-    case PoseRelation::kRotationAngleRad:
-      return "angle_rad";
-    case PoseRelation::kRotationAngleDeg:
-      return "angle_deg";
-  }
-  return "unknown";
-}
-
 const char* PoseRelationDescription(PoseRelation relation) {
   switch (relation) {
     case PoseRelation::kTranslationPart:
@@ -180,20 +164,6 @@ StatusOr<DeltaUnit> ParseDeltaUnit(std::string_view name) {
                                  "' (expected f, m, d or r)");
 }
 
-const char* DeltaUnitName(DeltaUnit unit) {
-  switch (unit) {
-    case DeltaUnit::kFrames:
-      return "frames";
-    case DeltaUnit::kMeters:
-      return "m";
-    case DeltaUnit::kDegrees:
-      return "deg";
-    case DeltaUnit::kRadians:
-      return "rad";
-  }
-  return "unknown";
-}
-
 bool RpeOptions::IsValid(std::string* error) const {
   if (!std::isfinite(delta)) {
     if (error) *error = "delta must be finite";
@@ -260,9 +230,9 @@ std::vector<IndexPair> PairsByPath(const StampedTrajectory& trajectory, double d
       // and rises from k on: np.argmin's first minimiser is k or the first j < k with
       // f(j) = f(k − 1) (ties go to the lower index). O(n log n) instead of evo's O(n²).
       auto f = [&](std::size_t j) { return std::abs((s[j] - s[i]) - delta); };
-      const auto first_at_or_above = std::partition_point(
-          s.begin() + static_cast<std::ptrdiff_t>(i + 1), s.end(),
-          [&](double sj) { return (sj - s[i]) - delta < 0.0; });
+      const auto first_at_or_above =
+          std::partition_point(s.begin() + static_cast<std::ptrdiff_t>(i + 1), s.end(),
+                               [&](double sj) { return (sj - s[i]) - delta < 0.0; });
       const std::size_t k = static_cast<std::size_t>(first_at_or_above - s.begin());
       std::size_t best = k;
       if (k > i + 1) {
@@ -361,7 +331,7 @@ StatusOr<PoseErrorResult> ComputeRpe(const StampedTrajectory& ref, const Stamped
   result.pairs = RpePairs(est, options);
   if (result.pairs.empty()) {
     return Status::FailedPrecondition("RPE: delta = " + Format(options.delta) + " (" +
-                                      DeltaUnitName(options.delta_unit) +
+                                      std::string(vantage::Name(options.delta_unit)) +
                                       ") produced no pose "
                                       "pairs among " +
                                       std::to_string(est.size()) + " poses - try a lower value");

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cstdio>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -276,18 +276,6 @@ StatusOr<TrajectoryFormat> ParseTrajectoryFormat(std::string_view name) {
   if (name == "euroc") return TrajectoryFormat::kEuroc;
   return Status::InvalidArgument("unknown trajectory format '" + std::string(name) +
                                  "' (expected tum, kitti or euroc)");
-}
-
-const char* TrajectoryFormatName(TrajectoryFormat format) {
-  switch (format) {
-    case TrajectoryFormat::kTum:
-      return "tum";
-    case TrajectoryFormat::kKitti:
-      return "kitti";
-    case TrajectoryFormat::kEuroc:
-      return "euroc";
-  }
-  return "unknown";
 }
 
 StatusOr<StampedTrajectory> ReadTrajectory(std::istream& in, const std::string& name,

@@ -11,20 +11,11 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-const char* YesNo(bool b) { return b ? "yes" : "no"; }
+const char* YesNo(bool b) {
+  return b ? "yes" : "no";
+}
 
 }  // namespace
-
-const char* TerminationTypeName(TerminationType t) {
-  switch (t) {
-    case TerminationType::kConverged: return "CONVERGED";
-    case TerminationType::kMaxIterations: return "MAX_ITERATIONS";
-    case TerminationType::kNoProgress: return "NO_PROGRESS";
-    case TerminationType::kNumericalFailure: return "NUMERICAL_FAILURE";
-    case TerminationType::kInvalidProblem: return "INVALID_PROBLEM";
-  }
-  return "UNKNOWN";
-}
 
 bool SolverSummary::IsUsable() const {
   const bool ok_termination = termination == TerminationType::kConverged ||
@@ -36,9 +27,10 @@ bool SolverSummary::IsUsable() const {
 
 std::string SolverSummary::BriefReport() const {
   char buf[256];
-  std::snprintf(buf, sizeof(buf), "%s: %s, %d iterations, %d evaluations, f %.6g -> %.6g, |pg| %.3g, %.3f ms",
-                solver.c_str(), TerminationTypeName(termination), iterations, evaluations,
-                initial_objective, final_objective, final_gradient_norm, wall_time_seconds * 1e3);
+  std::snprintf(
+      buf, sizeof(buf), "%s: %s, %d iterations, %d evaluations, f %.6g -> %.6g, |pg| %.3g, %.3f ms",
+      solver.c_str(), std::string(vantage::Name(termination)).c_str(), iterations, evaluations,
+      initial_objective, final_objective, final_gradient_norm, wall_time_seconds * 1e3);
   std::string s = buf;
   if (!message.empty()) s += " (" + message + ")";
   return s;
@@ -47,25 +39,25 @@ std::string SolverSummary::BriefReport() const {
 std::string SolverSummary::FullReport() const {
   char buf[512];
   const double change = initial_objective - final_objective;
-  std::snprintf(buf, sizeof(buf),
-                "Solver Summary (vantage)\n"
-                "%-28s %s\n"
-                "%-28s %s\n"
-                "%-28s %s\n"
-                "%-28s %d\n"
-                "%-28s %d\n"
-                "%-28s % .12e\n"
-                "%-28s % .12e\n"
-                "%-28s % .12e\n"
-                "%-28s %.6e\n"
-                "%-28s %.6f\n"
-                "%-28s %s\n",
-                "Solver", solver.c_str(), "Termination", TerminationTypeName(termination),
-                "Message", message.empty() ? "-" : message.c_str(), "Iterations", iterations,
-                "Evaluations", evaluations, "Initial objective", initial_objective,
-                "Final objective", final_objective, "Change", change,
-                "Projected gradient |pg|inf", final_gradient_norm, "Wall time [ms]",
-                wall_time_seconds * 1e3, "Usable", YesNo(IsUsable()));
+  std::snprintf(
+      buf, sizeof(buf),
+      "Solver Summary (vantage)\n"
+      "%-28s %s\n"
+      "%-28s %s\n"
+      "%-28s %s\n"
+      "%-28s %d\n"
+      "%-28s %d\n"
+      "%-28s % .12e\n"
+      "%-28s % .12e\n"
+      "%-28s % .12e\n"
+      "%-28s %.6e\n"
+      "%-28s %.6f\n"
+      "%-28s %s\n",
+      "Solver", solver.c_str(), "Termination", std::string(vantage::Name(termination)).c_str(),
+      "Message", message.empty() ? "-" : message.c_str(), "Iterations", iterations, "Evaluations",
+      evaluations, "Initial objective", initial_objective, "Final objective", final_objective,
+      "Change", change, "Projected gradient |pg|inf", final_gradient_norm, "Wall time [ms]",
+      wall_time_seconds * 1e3, "Usable", YesNo(IsUsable()));
   return buf;
 }
 
@@ -84,7 +76,8 @@ std::string UnsupportedFeature(const SolverCapabilities& capabilities, const Cos
            graph.constraints().front().term->Name() + "')";
   }
   if (capabilities.needs_least_squares) {
-    if (graph.terms().empty()) return "the graph has no cost terms (a least-squares form is required)";
+    if (graph.terms().empty())
+      return "the graph has no cost terms (a least-squares form is required)";
     for (const CostGraph::TermEntry& e : graph.terms()) {
       if (e.term->least_squares_form() == CostTerm::LeastSquaresForm::kNone) {
         return "term '" + e.term->Name() + "' has no least-squares form (required)";
@@ -126,7 +119,8 @@ SolverSummary Solver::Solve(const CostGraph& graph, std::span<double> x) const {
   const auto t0 = std::chrono::steady_clock::now();
   if (std::string why = UnsupportedFeature(Capabilities(), graph); !why.empty()) {
     SolverSummary s = InvalidProblemSummary(Name(), graph, x, Name() + ": " + why);
-    s.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s.wall_time_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return s;
   }
   return DoSolve(graph, x);

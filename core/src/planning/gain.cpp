@@ -24,16 +24,6 @@ int CeilCell(double v, int n) {
 
 }  // namespace
 
-const char* GainNormalizationName(GainNormalization n) {
-  switch (n) {
-    case GainNormalization::kNone:
-      return "none";
-    case GainNormalization::kMaxInformation:
-      return "max";
-  }
-  return "unknown";
-}
-
 bool GainOptions::IsValid(std::string* error) const {
   auto fail = [error](const std::string& m) {
     if (error != nullptr) *error = m;
@@ -228,9 +218,8 @@ double LocalInformation::NeighborhoodInformation(const Eigen::Vector3d& camera,
   return sum;
 }
 
-double LocalInformation::ColumnInformation(const Eigen::Vector3d& camera,
-                                           const Eigen::Vector3d& p, int above,
-                                           int below) const {
+double LocalInformation::ColumnInformation(const Eigen::Vector3d& camera, const Eigen::Vector3d& p,
+                                           int above, int below) const {
   if (cells_.empty()) return 0.0;
   int c[3];
   for (int a = 0; a < 3; ++a) {
@@ -344,29 +333,20 @@ void ApplyMotionPenalty(const GainOptions& options, std::span<SampleGrid* const>
     const int P = g->points_per_circle;
     for (int i = 0; i < g->num_circles; ++i) {
       double circle_mean = 0.0;
-      for (int j = 0; j < P; ++j) circle_mean += g->information[static_cast<size_t>(g->Index(i, j))];
+      for (int j = 0; j < P; ++j)
+        circle_mean += g->information[static_cast<size_t>(g->Index(i, j))];
       circle_mean /= P;
       for (int j = 0; j < P; ++j) {
         const size_t k = static_cast<size_t>(g->Index(i, j));
         const double s = g->information[k];
-        const double level = options.penalty_reading == PenaltyReading::kPerSample ? s
-                             : options.penalty_reading == PenaltyReading::kPerCircle
-                                 ? circle_mean
-                                 : global_mean;
+        const double level = options.penalty_reading == PenaltyReading::kPerSample   ? s
+                             : options.penalty_reading == PenaltyReading::kPerCircle ? circle_mean
+                                                                                     : global_mean;
         const double theta = std::abs(g->angles[static_cast<size_t>(j)]);
         g->gains[k] = s - options.motion_penalty * level * theta / std::numbers::pi;
       }
     }
   }
-}
-
-const char* PenaltyReadingName(PenaltyReading r) {
-  switch (r) {
-    case PenaltyReading::kPerSample: return "per_sample";
-    case PenaltyReading::kPerCircle: return "per_circle";
-    case PenaltyReading::kGlobal: return "global";
-  }
-  return "unknown";
 }
 
 double NormalizeGains(const GainOptions& options, std::span<SampleGrid* const> grids) {

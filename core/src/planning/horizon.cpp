@@ -6,20 +6,6 @@
 
 namespace vantage {
 
-const char* HorizonVariablesName(HorizonVariables v) {
-  switch (v) {
-    case HorizonVariables::kAngle:
-      return "angle";
-    case HorizonVariables::kAngleAndRadius:
-      return "angle-radius";
-  }
-  return "unknown";
-}
-
-const char* HorizonObjectiveName(HorizonObjective o) {
-  return o == HorizonObjective::kRaw ? "raw" : "normalized";
-}
-
 namespace {
 
 // λ_info, or λ_info/F_ref² (kNormalized; F_ref > 0, else the raw weight: an all-zero step).
@@ -324,7 +310,8 @@ StatusOr<HorizonProblem> BuildHorizonProblem(
     }
     problem.variables.push_back(v);
     auto info = problem.graph.AddCostTerm(
-        std::make_unique<InfoTerm>(v, InfoWeight(options, *s), "info[t=" + std::to_string(t + 1) + "]"),
+        std::make_unique<InfoTerm>(v, InfoWeight(options, *s),
+                                   "info[t=" + std::to_string(t + 1) + "]"),
         {block});
     if (!info.ok()) return info.status();
   }

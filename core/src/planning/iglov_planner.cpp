@@ -116,7 +116,7 @@ class IglovPlanner final : public Planner {
         r.status = PlanStatus::kOk;
       } else {
         r.status = PlanStatus::kFallbackSingleStep;
-        r.message = "solver " + summary.solver + ": " + TerminationTypeName(summary.termination) +
+        r.message = "solver " + summary.solver + ": " + std::string(vantage::Name(summary.termination)) +
                     (summary.message.empty() ? "" : " (" + summary.message + ")");
       }
     }
@@ -148,7 +148,6 @@ class IglovPlanner final : public Planner {
     HorizonStart best_start;
     double best_value = -std::numeric_limits<double>::infinity();
     const int P = grid.points_per_circle;
-    std::vector<double> upper(static_cast<size_t>(grid.num_circles), 0.0);
     BestPointOptions exact = o_.best_point;
     exact.method = BestPointMethod::kExactRoots;
     int best_sample_index = 0;
@@ -249,8 +248,9 @@ StatusOr<std::unique_ptr<Planner>> CreateIglovPlanner(const IglovOptions& o,
   if (constrained && !solver->Capabilities().inequality_constraints) {
     return Status::InvalidArgument(
         "iglov: horizon constraints (constrain_gimbal / max_angle_change) need a solver that "
-        "supports inequality constraints; '" + solver->Name() + "' does not (" +
-        solver->Capabilities().Describe() + "), e.g. nlopt:LD_SLSQP, nlopt:LN_COBYLA or sampling");
+        "supports inequality constraints; '" +
+        solver->Name() + "' does not (" + solver->Capabilities().Describe() +
+        "), e.g. nlopt:LD_SLSQP, nlopt:LN_COBYLA or sampling");
   }
   return std::unique_ptr<Planner>(std::make_unique<IglovPlanner>(o, std::move(solver)));
 }

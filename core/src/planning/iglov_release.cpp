@@ -8,15 +8,6 @@
 
 namespace vantage {
 
-const char* IglovPresetName(IglovPreset p) {
-  switch (p) {
-    case IglovPreset::kPaper: return "paper";
-    case IglovPreset::kRelease: return "release";
-    case IglovPreset::kReleaseFixed: return "release_fixed";
-  }
-  return "unknown";
-}
-
 bool ReleaseOptions::IsValid(std::string* error) const {
   auto fail = [error](const char* m) {
     if (error != nullptr) *error = m;
@@ -47,8 +38,7 @@ bool ReleaseOptions::IsValid(std::string* error) const {
 }
 
 std::vector<Eigen::Vector3d> ReleaseSamplePoints(const ReleaseOptions& o,
-                                                 const Eigen::Vector3d& camera,
-                                                 double motion_yaw) {
+                                                 const Eigen::Vector3d& camera, double motion_yaw) {
   const Eigen::Vector3d d(std::cos(motion_yaw), std::sin(motion_yaw), 0.0);
   const Eigen::Vector3d n(-d.y(), d.x(), 0.0);  // Rot_90·d (view_planning.cpp:805-807)
   std::vector<Eigen::Vector3d> points;
@@ -116,9 +106,10 @@ void ReleaseRefine(const ReleaseOptions& o, std::span<const Polynomial1d> lines,
   for (int it = 0; it < o.iterations; ++it) {
     // Smoothness, Gauss-Seidel over the interior positions (igo_planner.cpp:410-427).
     for (int k = 1; k < size - 1; ++k) {
-      p[static_cast<size_t>(k)] += o.w_smooth * o.smooth_gradient *
-                                   (p[static_cast<size_t>(k - 1)] - 2.0 * p[static_cast<size_t>(k)] +
-                                    p[static_cast<size_t>(k + 1)]);
+      p[static_cast<size_t>(k)] +=
+          o.w_smooth * o.smooth_gradient *
+          (p[static_cast<size_t>(k - 1)] - 2.0 * p[static_cast<size_t>(k)] +
+           p[static_cast<size_t>(k + 1)]);
     }
     // Information (igo_planner.cpp:429-438, info_gradient_Term :352-390).
     for (int k = 0; k < size; ++k) {

@@ -19,26 +19,6 @@ constexpr double kStepGrow = 2.0;
 
 }  // namespace
 
-const char* PolynomialFitMethodName(PolynomialFitMethod m) {
-  switch (m) {
-    case PolynomialFitMethod::kScaledQr:
-      return "scaled-qr";
-    case PolynomialFitMethod::kNormalEquations:
-      return "normal-equations";
-  }
-  return "unknown";
-}
-
-const char* BestPointMethodName(BestPointMethod m) {
-  switch (m) {
-    case BestPointMethod::kGradientAscent:
-      return "gradient-ascent";
-    case BestPointMethod::kExactRoots:
-      return "exact";
-  }
-  return "unknown";
-}
-
 bool PolynomialFitOptions::IsValid(std::string* error) const {
   if (degree < 0) {
     if (error != nullptr)

@@ -28,8 +28,7 @@ bool SamplingOptions::IsValid(std::string* error) const {
   if (!(angle_step > 0.0) || !std::isfinite(angle_step)) {
     return fail("sampling.angle_step must be > 0 (got " + std::to_string(angle_step) + ")");
   }
-  // Tolerance for N_SP/2·Δθ = π given in degrees (20° · 9 is π up to rounding).
-  constexpr double kAngleSlack = 1e-9;
+  constexpr double kAngleSlack = kSamplingAngleSlack;
   if (!(sector_half_angle >= angle_step * (1.0 - kAngleSlack)) ||
       !(sector_half_angle <= std::numbers::pi + kAngleSlack)) {
     return fail("sampling.sector_half_angle must be in [angle_step, pi] (got " +

@@ -59,8 +59,7 @@ bool SlamOptions::IsValid(std::string* error) const {
          (descriptor_max_distance >= 0 && descriptor_max_distance <= 256
               ? true
               : Fail(error, "descriptor_max_distance", "in [0, 256]", descriptor_max_distance)) &&
-         in_unit(nn_ratio, "nn_ratio") &&
-         in_range(view_cos_limit, -1.0, 1.0, "view_cos_limit") &&
+         in_unit(nn_ratio, "nn_ratio") && in_range(view_cos_limit, -1.0, 1.0, "view_cos_limit") &&
          at_least(local_map_neighbours, 0, "local_map_neighbours") &&
          at_least(local_map_max_keyframes, 1, "local_map_max_keyframes") &&
          at_least(covisibility_min_weight, 1, "covisibility_min_weight") &&
@@ -84,30 +83,6 @@ bool SlamOptions::IsValid(std::string* error) const {
          (std::isfinite(map_update_min_move) && map_update_min_move >= 0.0
               ? true
               : Fail(error, "map_update_min_move", "finite and >= 0", map_update_min_move));
-}
-
-const char* TrackStatusName(TrackStatus status) {
-  switch (status) {
-    case TrackStatus::kInitialising:
-      return "initialising";
-    case TrackStatus::kOk:
-      return "ok";
-    case TrackStatus::kLost:
-      return "lost";
-  }
-  return "unknown";
-}
-
-const char* MapPointUpdateKindName(MapPointUpdate::Kind kind) {
-  switch (kind) {
-    case MapPointUpdate::Kind::kInserted:
-      return "inserted";
-    case MapPointUpdate::Kind::kMoved:
-      return "moved";
-    case MapPointUpdate::Kind::kRemoved:
-      return "removed";
-  }
-  return "unknown";
 }
 
 }  // namespace vantage

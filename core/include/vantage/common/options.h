@@ -134,6 +134,9 @@ struct OptionSpec {
   double scale = 1.0;
   // A written 0 means "unlimited": the member is set to +∞ (reals only).
   bool zero_is_unlimited = false;
+  // Open ends exclude the bound: lo = 0 with lo_open accepts any positive value ("(0, inf]").
+  bool lo_open = false;
+  bool hi_open = false;
 };
 
 namespace options_internal {
@@ -197,13 +200,22 @@ inline std::string BoundText(double b) {
   s << b;
   return s.str();
 }
-inline std::string RangeText(double lo, double hi) {
-  std::string out = "[";  // appended, not "[" + ...: g++ 12 -Wrestrict false positive
+inline std::string RangeText(double lo, double hi, bool lo_open = false, bool hi_open = false) {
+  // Appended, not "[" + ...: g++ 12 -Wrestrict false positive.
+  std::string out = lo_open ? "(" : "[";
   out += BoundText(lo);
   out += ", ";
   out += BoundText(hi);
-  out += "]";
+  out += hi_open ? ")" : "]";
   return out;
+}
+inline std::string RangeText(const OptionSpec& spec) {
+  return RangeText(spec.lo, spec.hi, spec.lo_open, spec.hi_open);
+}
+
+// Whether `x` lies in the spec's range (open ends excluded).
+inline bool InRange(const OptionSpec& spec, double x) {
+  return (spec.lo_open ? x > spec.lo : x >= spec.lo) && (spec.hi_open ? x < spec.hi : x <= spec.hi);
 }
 
 inline Status Bad(const OptionValue& v, const std::string& problem) {
@@ -247,9 +259,9 @@ class OptionSchema {
         if (!options_internal::ParseReal(v.text, &d)) {
           return options_internal::Bad(v, "expected a real number, got '" + v.text + "'");
         }
-        if (d < sp.lo || d > sp.hi) {
+        if (!options_internal::InRange(sp, d)) {
           return options_internal::Bad(
-              v, v.text + " is out of range " + options_internal::RangeText(sp.lo, sp.hi));
+              v, v.text + " is out of range " + options_internal::RangeText(sp));
         }
         if (sp.zero_is_unlimited && d == 0.0) {
           s->*member = std::numeric_limits<double>::infinity();
@@ -273,9 +285,9 @@ class OptionSchema {
               v, std::string(std::is_signed_v<T> ? "expected an integer" : "expected a non-negative integer") +
                      ", got '" + v.text + "'");
         }
-        if (static_cast<double>(i) < sp.lo || static_cast<double>(i) > sp.hi) {
-          return options_internal::Bad(v, v.text + " is out of range " +
-                                               options_internal::RangeText(sp.lo, sp.hi));
+        if (!options_internal::InRange(sp, static_cast<double>(i))) {
+          return options_internal::Bad(
+              v, v.text + " is out of range " + options_internal::RangeText(sp));
         }
         s->*member = i;
         return Status::Ok();
@@ -338,15 +350,34 @@ class OptionSchema {
       f.show = [member, sh = g.show](const S& s) { return sh(s.*member); };
       fields_.push_back(std::move(f));
     }
+    for (const auto& r : sub.requirements()) {
+      requirements_.push_back(
+          {r.keys, r.requirement, [member, h = r.holds](const S& s) { return h(s.*member); }});
+    }
+    return *this;
+  }
+
+  // A requirement across fields, e.g. min <= max: `holds` is checked after Read() has read
+  // every key, and its failure names `keys` (declared keys of this schema), their values and
+  // where the last of them that the source sets was set:
+  //   configs/x.yaml:7: keys 'gimbal.min_pitch_deg' = 30, 'gimbal.max_pitch_deg' = 10: min <= max
+  // Requirements of an included schema come along with its fields.
+  OptionSchema& Require(std::vector<std::string> keys, std::string requirement,
+                        std::function<bool(const S&)> holds) {
+    requirements_.push_back({std::move(keys), std::move(requirement), std::move(holds)});
     return *this;
   }
 
   // Reads every declared key `source` sets into *out (the others keep their value); the first
-  // malformed or out-of-range value is an InvalidArgument naming the key and where it was set.
+  // malformed or out-of-range value, or the first requirement that fails, is an
+  // InvalidArgument naming the key(s) and where they were set.
   Status Read(const OptionSource& source, S* out) const {
     for (const Field& f : fields_) {
       const std::optional<OptionValue> v = source.Get(f.spec.key);
       if (v) VANTAGE_RETURN_IF_ERROR(f.read(out, *v));
+    }
+    for (const Requirement& r : requirements_) {
+      if (!r.holds(*out)) return RequirementFailure(r, source, *out);
     }
     return Status::Ok();
   }
@@ -361,7 +392,7 @@ class OptionSchema {
       i.choices = f.choices;
       i.default_text = f.show(defaults);
       if (std::isfinite(f.spec.lo) || std::isfinite(f.spec.hi)) {
-        i.range = options_internal::RangeText(f.spec.lo, f.spec.hi);
+        i.range = options_internal::RangeText(f.spec);
       }
       i.unit = f.spec.unit;
       i.doc = f.spec.doc;
@@ -370,10 +401,34 @@ class OptionSchema {
     return out;
   }
 
+  struct Requirement {
+    std::vector<std::string> keys;
+    std::string requirement;
+    std::function<bool(const S&)> holds;
+  };
+
   const std::vector<Field>& fields() const { return fields_; }
+  const std::vector<Requirement>& requirements() const { return requirements_; }
 
  private:
+  Status RequirementFailure(const Requirement& r, const OptionSource& source, const S& s) const {
+    std::string where = "defaults";
+    std::string keys;
+    for (const std::string& key : r.keys) {
+      const Field* field = nullptr;
+      for (const Field& f : fields_) {
+        if (f.spec.key == key) field = &f;
+      }
+      keys += keys.empty() ? "keys '" : ", '";
+      keys += key + "'";
+      if (field != nullptr) keys += " = " + field->show(s);
+      if (const std::optional<OptionValue> v = source.Get(key)) where = v->where;
+    }
+    return Status::InvalidArgument(where + ": " + keys + ": " + r.requirement);
+  }
+
   std::vector<Field> fields_;
+  std::vector<Requirement> requirements_;
 };
 
 }  // namespace vantage

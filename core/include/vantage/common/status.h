@@ -9,11 +9,14 @@
 //   if (!t.ok()) { std::cerr << t.status().ToString() << "\n"; return 1; }
 //   use(*t);
 
+#include <array>
 #include <cassert>
 #include <optional>
 #include <string>
 #include <utility>
 #include <variant>
+
+#include "vantage/common/enum_names.h"
 
 namespace vantage {
 
@@ -29,7 +32,17 @@ enum class StatusCode {
   kInternal,            // a bug: an invariant did not hold
 };
 
-const char* StatusCodeName(StatusCode code);
+constexpr std::array<EnumName<StatusCode>, 9> EnumNames(StatusCode) {
+  return {{{StatusCode::kOk, "OK"},
+           {StatusCode::kInvalidArgument, "INVALID_ARGUMENT"},
+           {StatusCode::kNotFound, "NOT_FOUND"},
+           {StatusCode::kAlreadyExists, "ALREADY_EXISTS"},
+           {StatusCode::kParseError, "PARSE_ERROR"},
+           {StatusCode::kIoError, "IO_ERROR"},
+           {StatusCode::kNumericalFailure, "NUMERICAL_FAILURE"},
+           {StatusCode::kFailedPrecondition, "FAILED_PRECONDITION"},
+           {StatusCode::kInternal, "INTERNAL"}}};
+}
 
 class [[nodiscard]] Status {
  public:
@@ -37,12 +50,16 @@ class [[nodiscard]] Status {
   Status(StatusCode code, std::string message) : code_(code), message_(std::move(message)) {}
 
   static Status Ok() { return {}; }
-  static Status InvalidArgument(std::string m) { return {StatusCode::kInvalidArgument, std::move(m)}; }
+  static Status InvalidArgument(std::string m) {
+    return {StatusCode::kInvalidArgument, std::move(m)};
+  }
   static Status NotFound(std::string m) { return {StatusCode::kNotFound, std::move(m)}; }
   static Status AlreadyExists(std::string m) { return {StatusCode::kAlreadyExists, std::move(m)}; }
   static Status ParseError(std::string m) { return {StatusCode::kParseError, std::move(m)}; }
   static Status IoError(std::string m) { return {StatusCode::kIoError, std::move(m)}; }
-  static Status NumericalFailure(std::string m) { return {StatusCode::kNumericalFailure, std::move(m)}; }
+  static Status NumericalFailure(std::string m) {
+    return {StatusCode::kNumericalFailure, std::move(m)};
+  }
   static Status FailedPrecondition(std::string m) {
     return {StatusCode::kFailedPrecondition, std::move(m)};
   }
@@ -67,7 +84,7 @@ class [[nodiscard]] Status {
 template <typename T>
 class [[nodiscard]] StatusOr {
  public:
-  StatusOr(T value) : value_(std::move(value)) {}  // NOLINT: implicit by design
+  StatusOr(T value) : value_(std::move(value)) {}         // NOLINT: implicit by design
   StatusOr(Status status) : status_(std::move(status)) {  // NOLINT
     if (status_.ok()) status_ = Status::Internal("StatusOr constructed from an OK status");
   }
@@ -75,10 +92,19 @@ class [[nodiscard]] StatusOr {
   bool ok() const { return value_.has_value(); }
   const Status& status() const { return status_; }
 
-  T& value() & { assert(ok()); return *value_; }
-  const T& value() const& { assert(ok()); return *value_; }
+  T& value() & {
+    assert(ok());
+    return *value_;
+  }
+  const T& value() const& {
+    assert(ok());
+    return *value_;
+  }
   // By value on rvalues, so `for (auto& x : *MakeStatusOrVector())` cannot dangle.
-  T value() && { assert(ok()); return std::move(*value_); }
+  T value() && {
+    assert(ok());
+    return std::move(*value_);
+  }
   T& operator*() & { return value(); }
   const T& operator*() const& { return value(); }
   T operator*() && { return std::move(*this).value(); }
@@ -93,8 +119,8 @@ class [[nodiscard]] StatusOr {
 }  // namespace vantage
 
 // Propagate a non-OK Status from an expression returning Status.
-#define VANTAGE_RETURN_IF_ERROR(expr)                 \
-  do {                                                \
-    ::vantage::Status vantage_status_ = (expr);       \
+#define VANTAGE_RETURN_IF_ERROR(expr)                  \
+  do {                                                 \
+    ::vantage::Status vantage_status_ = (expr);        \
     if (!vantage_status_.ok()) return vantage_status_; \
   } while (false)

@@ -56,9 +56,12 @@
 //   double info = vantage::FisherInformation(fo, camera_position, voxel_centre);
 
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
+
+#include "vantage/common/enum_names.h"
 
 namespace vantage {
 
@@ -138,15 +141,23 @@ double EvaluateFisherCriterion(const FisherOptions& options, const Matrix6d& fim
 // about the optical axis, so the choice of x does not matter. Identity if target == camera.
 Eigen::Matrix3d LookAtRotation(const Eigen::Vector3d& camera, const Eigen::Vector3d& target);
 
-// Names for configs/CLI: "trace" | "logdet" | "min_eigenvalue", "full" | "position",
-// "bearing" | "rgbd", "paper" | "release" | "release_uncertainty".
-const char* FisherCriterionName(FisherCriterion criterion);
-const char* FisherBlockName(FisherBlock block);
-const char* MeasurementModelName(MeasurementModel model);
-std::optional<FisherCriterion> FisherCriterionFromName(std::string_view name);
-std::optional<FisherBlock> FisherBlockFromName(std::string_view name);
-std::optional<MeasurementModel> MeasurementModelFromName(std::string_view name);
-const char* FisherComputationName(FisherComputation computation);
-std::optional<FisherComputation> FisherComputationFromName(std::string_view name);
+// Name tables (vantage/common/enum_names.h: Name, Parse, NameList): the names configs, `--set`
+// and `vantage map` take.
+constexpr std::array<EnumName<FisherCriterion>, 3> EnumNames(FisherCriterion) {
+  return {{{FisherCriterion::kTrace, "trace"},
+           {FisherCriterion::kLogDet, "logdet"},
+           {FisherCriterion::kMinEigenvalue, "mineig"}}};
+}
+constexpr std::array<EnumName<FisherBlock>, 2> EnumNames(FisherBlock) {
+  return {{{FisherBlock::kFull, "full"}, {FisherBlock::kPosition, "position"}}};
+}
+constexpr std::array<EnumName<MeasurementModel>, 2> EnumNames(MeasurementModel) {
+  return {{{MeasurementModel::kBearing, "bearing"}, {MeasurementModel::kRgbd, "rgbd"}}};
+}
+constexpr std::array<EnumName<FisherComputation>, 3> EnumNames(FisherComputation) {
+  return {{{FisherComputation::kPaper, "paper"},
+           {FisherComputation::kRelease, "release"},
+           {FisherComputation::kReleaseUncertainty, "release_uncertainty"}}};
+}
 
 }  // namespace vantage

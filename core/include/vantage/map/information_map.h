@@ -30,6 +30,7 @@
 //   });
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -37,6 +38,7 @@
 #include <span>
 #include <string>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/common/status.h"
 #include "vantage/map/fisher.h"
 
@@ -59,7 +61,11 @@ enum class InformationLayer {
   kDistribution,  // I^D, Eq. 8 (Layer 2)
   kWeighted,      // I = I^D · I^F, Eq. 9 (Layer 3)
 };
-const char* InformationLayerName(InformationLayer layer);
+constexpr std::array<EnumName<InformationLayer>, 3> EnumNames(InformationLayer) {
+  return {{{InformationLayer::kFisher, "fisher"},
+           {InformationLayer::kDistribution, "distribution"},
+           {InformationLayer::kWeighted, "weighted"}}};
+}
 
 struct InformationMapOptions {
   // Voxel edge length [m]. Table I: 0.4 m.

@@ -27,9 +27,11 @@
 //   StatusOr<Sim3> applied = AlignTrajectory(assoc.ref, opt, &assoc.est);
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <string_view>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/common/status.h"
 #include "vantage/metrics/trajectory.h"
 
@@ -56,7 +58,12 @@ StatusOr<Sim3> UmeyamaAlignment(const Eigen::Matrix3Xd& source, const Eigen::Mat
 enum class AlignmentType { kNone, kSe3, kSim3, kScaleOnly };
 
 // "none", "se3", "sim3", "scale".
-const char* AlignmentTypeName(AlignmentType type);
+constexpr std::array<EnumName<AlignmentType>, 4> EnumNames(AlignmentType) {
+  return {{{AlignmentType::kNone, "none"},
+           {AlignmentType::kSe3, "se3"},
+           {AlignmentType::kSim3, "sim3"},
+           {AlignmentType::kScaleOnly, "scale"}}};
+}
 
 struct AlignmentOptions {
   AlignmentType type = AlignmentType::kNone;

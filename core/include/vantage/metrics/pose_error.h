@@ -37,6 +37,7 @@
 //                                              PoseRelation::kTranslationPart);
 //   std::cout << ape->stats.rmse << "\n";
 
+#include <array>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -44,6 +45,7 @@
 #include <utility>
 #include <vector>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/common/status.h"
 #include "vantage/metrics/trajectory.h"
 
@@ -59,7 +61,13 @@ enum class PoseRelation {
 
 // evo's -r names: "trans_part", "rot_part", "full", "angle_rad", "angle_deg".
 StatusOr<PoseRelation> ParsePoseRelation(std::string_view name);
-const char* PoseRelationName(PoseRelation relation);         // "trans_part", ...
+constexpr std::array<EnumName<PoseRelation>, 5> EnumNames(PoseRelation) {
+  return {{{PoseRelation::kTranslationPart, "trans_part"},
+           {PoseRelation::kRotationPart, "rot_part"},
+           {PoseRelation::kFullTransformation, "full"},
+           {PoseRelation::kRotationAngleRad, "angle_rad"},
+           {PoseRelation::kRotationAngleDeg, "angle_deg"}}};
+}
 const char* PoseRelationDescription(PoseRelation relation);  // "translation part", ...
 const char* PoseRelationUnit(PoseRelation relation);         // "m", "deg", "rad", "unit-less"
 
@@ -92,15 +100,20 @@ enum class DeltaUnit { kFrames, kMeters, kDegrees, kRadians };
 
 // evo's --delta_unit: "f" / "frames", "m" / "meters", "d" / "degrees", "r" / "radians".
 StatusOr<DeltaUnit> ParseDeltaUnit(std::string_view name);
-const char* DeltaUnitName(DeltaUnit unit);  // evo's Unit values: "frames", "m", "deg", "rad"
+constexpr std::array<EnumName<DeltaUnit>, 4> EnumNames(DeltaUnit) {
+  return {{{DeltaUnit::kFrames, "frames"},
+           {DeltaUnit::kMeters, "m"},
+           {DeltaUnit::kDegrees, "deg"},
+           {DeltaUnit::kRadians, "rad"}}};
+}
 
 struct RpeOptions {
   PoseRelation relation = PoseRelation::kTranslationPart;
   // evo_rpe defaults: delta 1 frame.
   double delta = 1.0;
   DeltaUnit delta_unit = DeltaUnit::kFrames;
-  bool all_pairs = false;       // evo_rpe --all_pairs
-  double rel_delta_tol = 0.1;   // evo's RPE(rel_delta_tol): all-pairs tolerance, × delta
+  bool all_pairs = false;      // evo_rpe --all_pairs
+  double rel_delta_tol = 0.1;  // evo's RPE(rel_delta_tol): all-pairs tolerance, × delta
 
   // delta finite; frames: an integer in [1, 2^53]; meters: > 0; degrees: [0, 180];
   // radians: [0, π]; rel_delta_tol finite and ≥ 0.

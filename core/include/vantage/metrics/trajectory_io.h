@@ -34,10 +34,12 @@
 //   StatusOr<StampedTrajectory> gt = ReadTrajectory("gt.csv", TrajectoryFormat::kEuroc);
 //   if (!gt.ok()) { std::cerr << gt.status().message() << "\n"; return 1; }
 
+#include <array>
 #include <istream>
 #include <string>
 #include <string_view>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/common/status.h"
 #include "vantage/metrics/trajectory.h"
 
@@ -47,7 +49,11 @@ enum class TrajectoryFormat { kTum, kKitti, kEuroc };
 
 // "tum", "kitti", "euroc" (evo's subcommand names).
 StatusOr<TrajectoryFormat> ParseTrajectoryFormat(std::string_view name);
-const char* TrajectoryFormatName(TrajectoryFormat format);
+constexpr std::array<EnumName<TrajectoryFormat>, 3> EnumNames(TrajectoryFormat) {
+  return {{{TrajectoryFormat::kTum, "tum"},
+           {TrajectoryFormat::kKitti, "kitti"},
+           {TrajectoryFormat::kEuroc, "euroc"}}};
+}
 
 StatusOr<StampedTrajectory> ReadTumTrajectory(const std::string& path);
 StatusOr<StampedTrajectory> ReadKittiPoses(const std::string& path);

@@ -24,11 +24,13 @@
 //   std::cout << sum.BriefReport() << "\n";   // or FullReport(): one field per line
 //   if (s->Capabilities().inequality_constraints) { /* may add gimbal-limit constraints */ }
 
+#include <array>
 #include <limits>
 #include <span>
 #include <string>
 #include <string_view>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/optim/cost_graph.h"
 
 namespace vantage {
@@ -41,7 +43,13 @@ enum class TerminationType {
   kInvalidProblem,    // the problem is malformed or not supported by this solver
 };
 
-const char* TerminationTypeName(TerminationType t);
+constexpr std::array<EnumName<TerminationType>, 5> EnumNames(TerminationType) {
+  return {{{TerminationType::kConverged, "CONVERGED"},
+           {TerminationType::kMaxIterations, "MAX_ITERATIONS"},
+           {TerminationType::kNoProgress, "NO_PROGRESS"},
+           {TerminationType::kNumericalFailure, "NUMERICAL_FAILURE"},
+           {TerminationType::kInvalidProblem, "INVALID_PROBLEM"}}};
+}
 
 struct SolverSummary {
   std::string solver;  // registry name of the solver that produced this summary

@@ -32,6 +32,7 @@
 //   vantage::NormalizeGains(gain, {&grid});
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -40,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/map/fisher.h"
 #include "vantage/map/information_map.h"
 #include "vantage/planning/sampling.h"
@@ -47,7 +49,9 @@
 namespace vantage {
 
 enum class GainNormalization { kNone, kMaxInformation };
-const char* GainNormalizationName(GainNormalization n);
+constexpr std::array<EnumName<GainNormalization>, 2> EnumNames(GainNormalization) {
+  return {{{GainNormalization::kNone, "none"}, {GainNormalization::kMaxInformation, "max"}}};
+}
 // Which information "I" λ_d = κ·I/π reads (ablation, config gain.penalty):
 //   kPerSample: the sample's own S_{i,j} (default): g = S·(1 − κ|θ|/π) — scales only
 //               information already mapped, so an unmapped direction never wins;
@@ -56,7 +60,11 @@ const char* GainNormalizationName(GainNormalization n);
 //               rsdt): g = S − κ·mean(S)·|θ|/π.
 // The last two can be negative (the penalty no longer vanishes with S).
 enum class PenaltyReading { kPerSample, kPerCircle, kGlobal };
-const char* PenaltyReadingName(PenaltyReading r);
+constexpr std::array<EnumName<PenaltyReading>, 3> EnumNames(PenaltyReading) {
+  return {{{PenaltyReading::kPerSample, "per_sample"},
+           {PenaltyReading::kPerCircle, "per_circle"},
+           {PenaltyReading::kGlobal, "global"}}};
+}
 
 struct GainOptions {
   // d_n [m]: radius of the neighbourhood S_np. The paper gives no value; two voxel edges of

@@ -45,6 +45,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -52,6 +53,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/common/status.h"
 #include "vantage/optim/cost_graph.h"
 #include "vantage/planning/gimbal.h"
@@ -60,7 +62,10 @@
 namespace vantage {
 
 enum class HorizonVariables { kAngle, kAngleAndRadius };
-const char* HorizonVariablesName(HorizonVariables v);
+constexpr std::array<EnumName<HorizonVariables>, 2> EnumNames(HorizonVariables) {
+  return {
+      {{HorizonVariables::kAngle, "angle"}, {HorizonVariables::kAngleAndRadius, "angle-radius"}}};
+}
 // Scale of the Eq. 20 terms (ablation, config horizon.objective):
 //   kRaw:        as written: λ_info·½F² [gain²] against λ_smo·‖Δ²p‖² [m²];
 //   kNormalized: the information of step t divided by its F_ref (StepGainModel::
@@ -69,7 +74,9 @@ const char* HorizonVariablesName(HorizonVariables v);
 //                λ_smo/s²; the IGLOV planner sets s = r_{N_AP/2}·Δθ, the arc between two
 //                samples on the middle circle).
 enum class HorizonObjective { kRaw, kNormalized };
-const char* HorizonObjectiveName(HorizonObjective o);
+constexpr std::array<EnumName<HorizonObjective>, 2> EnumNames(HorizonObjective) {
+  return {{{HorizonObjective::kRaw, "raw"}, {HorizonObjective::kNormalized, "normalized"}}};
+}
 
 struct HorizonOptions {
   int horizon_length = 6;    // L (Table I)

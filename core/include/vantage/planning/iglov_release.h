@@ -41,38 +41,44 @@
 //   auto planner = vantage::CreateIglovPlanner(o, std::move(solver));  // solver unused
 
 #include <Eigen/Core>
+#include <array>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/planning/polynomial.h"
 
 namespace vantage {
 
 enum class IglovPreset { kPaper, kRelease, kReleaseFixed };
-const char* IglovPresetName(IglovPreset p);
+constexpr std::array<EnumName<IglovPreset>, 3> EnumNames(IglovPreset) {
+  return {{{IglovPreset::kPaper, "paper"},
+           {IglovPreset::kRelease, "release"},
+           {IglovPreset::kReleaseFixed, "release_fixed"}}};
+}
 
 struct ReleaseOptions {
-  int num_lines = 10;              // Anchor_size (igo_planner.cpp:37)
-  double line_start = 1.8;         // Trajector_Grow_Start [m] (igo_planner.cpp:40)
-  double line_step = 0.4;          // Anchor_step_size [m] (igo_planner.cpp:38)
-  int lateral_half_count = 10;     // Horizon_search_range (igo_planner.cpp:42): i = −10..10
-  double lateral_step = 0.4;       // Octomap_Resolution_ [m] (infomation_cal.cpp:18; :226)
-  int column_above = 1;            // Z_depth/2 = 1 voxel above (infomation_cal.cpp:530-538)
-  int column_below = 3;            // 4 more below, one of them at the point (:541-545)
-  double min_information = 3.0;    // S threshold (igo_planner.cpp:235)
-  double line_gain_sum = 100.0;    // per-line scaling (igo_planner.cpp:303)
-  double min_line_sum = 0.001;     // no scaling below this |Σ g| (igo_planner.cpp:299)
+  int num_lines = 10;                 // Anchor_size (igo_planner.cpp:37)
+  double line_start = 1.8;            // Trajector_Grow_Start [m] (igo_planner.cpp:40)
+  double line_step = 0.4;             // Anchor_step_size [m] (igo_planner.cpp:38)
+  int lateral_half_count = 10;        // Horizon_search_range (igo_planner.cpp:42): i = −10..10
+  double lateral_step = 0.4;          // Octomap_Resolution_ [m] (infomation_cal.cpp:18; :226)
+  int column_above = 1;               // Z_depth/2 = 1 voxel above (infomation_cal.cpp:530-538)
+  int column_below = 3;               // 4 more below, one of them at the point (:541-545)
+  double min_information = 3.0;       // S threshold (igo_planner.cpp:235)
+  double line_gain_sum = 100.0;       // per-line scaling (igo_planner.cpp:303)
+  double min_line_sum = 0.001;        // no scaling below this |Σ g| (igo_planner.cpp:299)
   double best_sample_penalty = 0.06;  // 0.6/Horizon_search_range (igo_planner.cpp:279)
-  int degree = 6;                  // poly_order (igo_planner.cpp:54)
-  double w_info = 0.4;             // wInfo_gradient_ (igo_planner.cpp:57)
-  double w_smooth = 0.06;          // wSmoothness_ (igo_planner.cpp:58)
-  double smooth_gradient = 4.0;    // the Eq. 25 factor −4 (igo_planner.cpp:347)
-  int iterations = 10;             // max_iterator_ (igo_planner.cpp:62)
-  int predict_steps = 5;           // Predict_step (igo_planner.cpp:65)
-  int step_window = 5;             // N_ap (igo_planner.cpp:64, :484)
-  double index_clamp = 20.0;       // (igo_planner.cpp:359-366)
-  int warmup_cycles = 2;           // refine only when Anchor_index >= 2 (igo_planner.cpp:495)
+  int degree = 6;                     // poly_order (igo_planner.cpp:54)
+  double w_info = 0.4;                // wInfo_gradient_ (igo_planner.cpp:57)
+  double w_smooth = 0.06;             // wSmoothness_ (igo_planner.cpp:58)
+  double smooth_gradient = 4.0;       // the Eq. 25 factor −4 (igo_planner.cpp:347)
+  int iterations = 10;                // max_iterator_ (igo_planner.cpp:62)
+  int predict_steps = 5;              // Predict_step (igo_planner.cpp:65)
+  int step_window = 5;                // N_ap (igo_planner.cpp:64, :484)
+  double index_clamp = 20.0;          // (igo_planner.cpp:359-366)
+  int warmup_cycles = 2;              // refine only when Anchor_index >= 2 (igo_planner.cpp:495)
   // Position k takes step k's gradient (the release, igo_planner.cpp:429-434) instead of
   // step k − 1's.
   bool off_by_one = true;
@@ -86,8 +92,7 @@ inline int ReleaseLateralIndex(const ReleaseOptions& o, int sample) {
 
 // The sample points of one cycle: [line·(2h+1) + sample], camera height.
 std::vector<Eigen::Vector3d> ReleaseSamplePoints(const ReleaseOptions& o,
-                                                 const Eigen::Vector3d& camera,
-                                                 double motion_yaw);
+                                                 const Eigen::Vector3d& camera, double motion_yaw);
 
 // Gains of one line from its column sums S (step 2): S·(1 − |i|/h) if S > min_information.
 std::vector<double> ReleaseLineGains(const ReleaseOptions& o, std::span<const double> sums);

@@ -17,10 +17,12 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/optim/solver.h"
 
 namespace vantage {
@@ -45,7 +47,12 @@ enum class PlanStatus {
   kFallbackSingleStep,       // horizon solver failed: single-step best point used
   kFailed,                   // invalid input (null map, non-finite pose)
 };
-const char* PlanStatusName(PlanStatus s);
+constexpr std::array<EnumName<PlanStatus>, 4> EnumNames(PlanStatus) {
+  return {{{PlanStatus::kOk, "OK"},
+           {PlanStatus::kFallbackMotionDirection, "FALLBACK_MOTION_DIRECTION"},
+           {PlanStatus::kFallbackSingleStep, "FALLBACK_SINGLE_STEP"},
+           {PlanStatus::kFailed, "FAILED"}}};
+}
 
 struct PlanResult {
   PlanStatus status = PlanStatus::kFailed;

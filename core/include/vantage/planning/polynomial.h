@@ -25,18 +25,23 @@
 //   using std::numbers::pi;
 //   vantage::BestPoint b = vantage::MaximizeOnInterval(*f, -pi, pi, best_sample_theta, {});
 
+#include <array>
 #include <limits>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/common/status.h"
 
 namespace vantage {
 
 enum class PolynomialFitMethod { kScaledQr, kNormalEquations };
-const char* PolynomialFitMethodName(PolynomialFitMethod m);
+constexpr std::array<EnumName<PolynomialFitMethod>, 2> EnumNames(PolynomialFitMethod) {
+  return {
+      {{PolynomialFitMethod::kScaledQr, "qr"}, {PolynomialFitMethod::kNormalEquations, "normal"}}};
+}
 
 struct PolynomialFitOptions {
   // Degree n (Table I: 6). Needs at least n + 1 samples.
@@ -94,7 +99,10 @@ class PolynomialFitter {
 };
 
 enum class BestPointMethod { kGradientAscent, kExactRoots };
-const char* BestPointMethodName(BestPointMethod m);
+constexpr std::array<EnumName<BestPointMethod>, 2> EnumNames(BestPointMethod) {
+  return {
+      {{BestPointMethod::kGradientAscent, "gradient"}, {BestPointMethod::kExactRoots, "exact"}}};
+}
 
 struct BestPointOptions {
   BestPointMethod method = BestPointMethod::kGradientAscent;  // the paper's
@@ -119,6 +127,10 @@ struct BestPointOptions {
   Circle circle = Circle::kPolynomialValue;
   bool IsValid(std::string* error) const;
 };
+constexpr std::array<EnumName<BestPointOptions::Circle>, 2> EnumNames(BestPointOptions::Circle) {
+  return {{{BestPointOptions::Circle::kPolynomialValue, "polynomial"},
+           {BestPointOptions::Circle::kBestSample, "sample"}}};
+}
 
 struct BestPoint {
   double theta = 0.0;

@@ -26,6 +26,10 @@
 
 namespace vantage {
 
+// Relative slack of the angle checks: N_SP/2·Δθ = π given in degrees (20° · 9) is π only up
+// to rounding.
+inline constexpr double kSamplingAngleSlack = 1e-9;
+
 struct SamplingOptions {
   // P_min [m]: radius of the innermost circle (Table I: 2 m).
   double min_radius = 2.0;

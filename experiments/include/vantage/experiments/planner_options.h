@@ -24,6 +24,9 @@
 
 namespace vantage {
 
+// sampling.* and gain.*, also read by the regression evaluation (regression_eval.h).
+const OptionSchema<SamplingOptions>& SamplingSchema();
+const OptionSchema<GainOptions>& GainSchema();
 const OptionSchema<PlannerCommonOptions>& PlannerCommonSchema();
 const OptionSchema<PasOptions>& PasSchema();
 const OptionSchema<UsvOptions>& UsvSchema();

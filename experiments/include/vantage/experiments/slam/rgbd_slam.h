@@ -57,6 +57,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -64,6 +65,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/common/status.h"
 #include "vantage/experiments/frame.h"
 
@@ -133,9 +135,9 @@ struct SlamOptions {
   // Keyframes optimised by local BA: the new one and its best covisible ones (ORB-SLAM2:
   // all covisible; capped here to bound the cost).
   int ba_max_local_keyframes = 5;
-  int ba_max_fixed_keyframes = 5;   // keyframes observing local points, held fixed (capped)
-  int ba_iterations = 5;            // optimize(5) with Huber …
-  int ba_refine_iterations = 10;    // … outliers removed, optimize(10) without it
+  int ba_max_fixed_keyframes = 5;     // keyframes observing local points, held fixed (capped)
+  int ba_iterations = 5;              // optimize(5) with Huber …
+  int ba_refine_iterations = 10;      // … outliers removed, optimize(10) without it
   double map_update_min_move = 1e-3;  // [m] moves smaller than this are not reported
 
   // True iff every field is in range; otherwise *error (if non-null) names the field.
@@ -147,7 +149,11 @@ enum class TrackStatus {
   kOk,            // pose tracked
   kLost,          // tracking lost at this or an earlier frame; no relocalisation
 };
-const char* TrackStatusName(TrackStatus status);
+constexpr std::array<EnumName<TrackStatus>, 3> EnumNames(TrackStatus) {
+  return {{{TrackStatus::kInitialising, "initialising"},
+           {TrackStatus::kOk, "ok"},
+           {TrackStatus::kLost, "lost"}}};
+}
 
 struct TrackResult {
   TrackStatus status = TrackStatus::kInitialising;
@@ -171,7 +177,11 @@ struct MapPointUpdate {
   Kind kind = Kind::kInserted;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // world; last position for kRemoved
 };
-const char* MapPointUpdateKindName(MapPointUpdate::Kind kind);
+constexpr std::array<EnumName<MapPointUpdate::Kind>, 3> EnumNames(MapPointUpdate::Kind) {
+  return {{{MapPointUpdate::Kind::kInserted, "inserted"},
+           {MapPointUpdate::Kind::kMoved, "moved"},
+           {MapPointUpdate::Kind::kRemoved, "removed"}}};
+}
 
 struct MapPoint {
   MapPointId id = 0;
