@@ -3,7 +3,8 @@
 
 function(vantage_target_options target)
   target_compile_features(${target} PUBLIC cxx_std_20)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  # -Wshadow: a local hiding a member or an outer local (issue 13); -Wall -Wextra do not cover it.
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
   if(VANTAGE_WARNINGS_AS_ERRORS)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
