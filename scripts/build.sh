@@ -14,7 +14,10 @@ if [ "${VANTAGE_WERROR:-0}" = "1" ] || [ "${CI:-}" = "true" ]; then werror=ON; f
 
 case "$kind" in
   release) args=(-DCMAKE_BUILD_TYPE=Release) ;;
-  asan) args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DVANTAGE_SANITIZE=ON -DVANTAGE_BUILD_BENCHMARKS=OFF) ;;
+  # -O1 -g1 (line tables): what ASan's reports need, at about 55 % of the compile time of
+  # RelWithDebInfo's -O2 -g (measured on rgbd_slam.cpp, horizon_test.cpp, ceres_trust_region.cpp).
+  asan) args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+              -DVANTAGE_SANITIZE=ON -DVANTAGE_BUILD_BENCHMARKS=OFF) ;;
   *) echo "build.sh: unknown build kind '$kind' (release|asan)" >&2; exit 2 ;;
 esac
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # README command 2: set up, build, and run the whole test suite — the Release build through
-# ctest, then an ASan+UBSan build of the tests through ctest, a short libFuzzer pass over the
+# ctest, clang-tidy over the library sources (scripts/tidy.sh), then an ASan+UBSan build of the
+# tests through ctest, a short libFuzzer pass over the
 # readers and the config loader (scripts/fuzz.sh, VANTAGE_FUZZ_SECONDS per target, default 10),
 # a ThreadSanitizer build of the sweep tests (build/tsan, that target only)
 # and the Slurm / GNU parallel check (scripts/test_slurm.sh; SKIPPED where Slurm cannot
@@ -14,6 +15,9 @@ echo "== Release build and tests =="
 scripts/build.sh release
 ctest --test-dir build/release --output-on-failure -j "$jobs"
 
+echo "== clang-tidy: bugprone-*, performance-*, readability-function-size (.clang-tidy) =="
+scripts/tidy.sh build/release
+
 echo "== ASan + UBSan build and tests =="
 scripts/build.sh asan
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
@@ -21,7 +25,8 @@ UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs"
 
 echo "== ThreadSanitizer: the sweep machinery (worker threads, concurrent record writes) =="
-tsan_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DVANTAGE_TSAN=ON -DVANTAGE_BUILD_BENCHMARKS=OFF)
+tsan_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+           -DVANTAGE_TSAN=ON -DVANTAGE_BUILD_BENCHMARKS=OFF)
 if command -v ccache >/dev/null 2>&1; then tsan_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 cmake -S . -B build/tsan "${tsan_args[@]}" >/dev/null
 cmake --build build/tsan -j "$jobs" --target vantage_sweep_tests

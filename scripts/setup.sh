@@ -9,7 +9,7 @@ PACKAGES=(
   libnlopt-cxx-dev liboctomap-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libembree-dev libopencv-dev libpng-dev
-  clang libclang-rt-14-dev parallel
+  clang clang-tidy libclang-rt-14-dev parallel
   python3 python3-numpy python3-pandas python3-matplotlib python3-yaml jupyter-nbconvert python3-ipykernel
 )
 
