@@ -17,12 +17,14 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.h"
+#include "vantage/experiments/json_number.h"
 #include "vantage/experiments/planner_factory.h"
 #include "vantage/io/point_file.h"
 #include "vantage/map/information_map.h"
@@ -43,46 +45,10 @@ struct PlanArgs {
   bool degree_given = false;
   bool horizon_given = false;
   double resolution = 0.4;
-  std::vector<std::string> options;     // --set key=value
+  std::vector<std::string> options;      // --set key=value
   std::vector<std::string> old_options;  // --option (removed: the keys changed)
   bool json = false;
 };
-
-std::string JsonNumber(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
 
 std::string CsvField(const std::string& s) {
   std::string out = "\"";
@@ -90,17 +56,35 @@ std::string CsvField(const std::string& s) {
   return out + "\"";
 }
 
-std::string SummaryJson(const std::optional<SolverSummary>& s) {
-  if (!s) return "null";
-  std::ostringstream o;
-  o << "{\"solver\": " << JsonString(s->solver)
-    << ", \"termination\": " << JsonString(TerminationTypeName(s->termination))
-    << ", \"message\": " << JsonString(s->message) << ", \"iterations\": " << s->iterations
-    << ", \"evaluations\": " << s->evaluations
-    << ", \"initial_objective\": " << JsonNumber(s->initial_objective)
-    << ", \"final_objective\": " << JsonNumber(s->final_objective)
-    << ", \"wall_time_seconds\": " << JsonNumber(s->wall_time_seconds) << "}";
-  return o.str();
+// The solver's Summary of one cycle (null for planners without a horizon solver).
+nlohmann::ordered_json SummaryJson(const std::optional<SolverSummary>& s) {
+  if (!s) return nullptr;
+  nlohmann::ordered_json j;
+  j["solver"] = s->solver;
+  j["termination"] = vantage::Name(s->termination);
+  j["message"] = s->message;
+  j["iterations"] = s->iterations;
+  j["evaluations"] = s->evaluations;
+  j["initial_objective"] = JsonNumber(s->initial_objective);
+  j["final_objective"] = JsonNumber(s->final_objective);
+  j["wall_time_seconds"] = JsonNumber(s->wall_time_seconds);
+  return j;
+}
+
+// One pose's plan as a JSON object (one line of the `--json` array).
+nlohmann::ordered_json PlanJson(double time, const PlanResult& r) {
+  nlohmann::ordered_json j;
+  j["t"] = JsonNumber(time);
+  j["landing_point"] = {JsonNumber(r.landing_point.x()), JsonNumber(r.landing_point.y()),
+                        JsonNumber(r.landing_point.z())};
+  j["yaw"] = JsonNumber(r.yaw);
+  j["pitch"] = JsonNumber(r.pitch);
+  j["objective"] = JsonNumber(r.objective);
+  j["status"] = vantage::Name(r.status);
+  j["message"] = r.message;
+  j["planning_time_seconds"] = JsonNumber(r.planning_time_seconds);
+  j["summary"] = SummaryJson(r.solver_summary);
+  return j;
 }
 
 // The keys each planner reads, from their declarations (vantage/experiments/planner_factory.h).
@@ -154,7 +138,8 @@ std::string PlannerOptionsHelp() {
     out += line + "\n";
   }
   return out +
-         "Output: one CSV row (or JSON object) per pose with the status, landing point, yaw, pitch,\n"
+         "Output: one CSV row (or JSON object) per pose with the status, landing point, yaw, "
+         "pitch,\n"
          "the objective of Eq. 20 (can be positive: docs/planning.md) and the planning time.";
 }
 
@@ -214,8 +199,8 @@ int RunPlan(const PlanArgs& a) {
     return 2;
   }
   if (a.horizon < 1 || a.horizon > kMaxHorizon) {
-    std::cerr << "vantage plan: --horizon must be in [1, " << kMaxHorizon << "] (got "
-              << a.horizon << ")\n";
+    std::cerr << "vantage plan: --horizon must be in [1, " << kMaxHorizon << "] (got " << a.horizon
+              << ")\n";
     return 2;
   }
   if (a.solver_given) params["solver.name"] = a.solver;
@@ -277,21 +262,12 @@ int RunPlan(const PlanArgs& a) {
     const PlanResult r = (*planner)->Plan(in);
     if (r.status == PlanStatus::kFailed) ++failed;
     if (a.json) {
-      std::cout << "  {\"t\": " << JsonNumber(in.time) << ", \"landing_point\": ["
-                << JsonNumber(r.landing_point.x()) << ", " << JsonNumber(r.landing_point.y())
-                << ", " << JsonNumber(r.landing_point.z()) << "], \"yaw\": " << JsonNumber(r.yaw)
-                << ", \"pitch\": " << JsonNumber(r.pitch)
-                << ", \"objective\": " << JsonNumber(r.objective)
-                << ", \"status\": " << JsonString(PlanStatusName(r.status))
-                << ", \"message\": " << JsonString(r.message)
-                << ", \"planning_time_seconds\": " << JsonNumber(r.planning_time_seconds)
-                << ", \"summary\": " << SummaryJson(r.solver_summary) << "}"
-                << (k + 1 < traj.size() ? "," : "") << "\n";
+      std::cout << "  " << PlanJson(in.time, r).dump() << (k + 1 < traj.size() ? "," : "") << "\n";
     } else {
       char buf[512];
       std::snprintf(buf, sizeof(buf), "%.9f,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.9g,%.4f,", in.time,
-                    PlanStatusName(r.status), r.landing_point.x(), r.landing_point.y(),
-                    r.landing_point.z(), r.yaw, r.pitch, r.objective,
+                    std::string(vantage::Name(r.status)).c_str(), r.landing_point.x(),
+                    r.landing_point.y(), r.landing_point.z(), r.yaw, r.pitch, r.objective,
                     r.planning_time_seconds * 1e3);
       std::cout << buf << CsvField(r.message) << ","
                 << CsvField(r.solver_summary ? r.solver_summary->BriefReport() : "") << "\n";
@@ -327,9 +303,9 @@ void RegisterPlanCommand(CLI::App& app, ExitCode& exit_code) {
       cmd->add_option("--solver", args->solver, "iglov: solver registry name (default gd)");
   CLI::Option* degree =
       cmd->add_option("--degree", args->degree, "iglov: polynomial degree n >= 1 (default 6)");
-  CLI::Option* horizon =
-      cmd->add_option("--horizon", args->horizon, "Horizon length L in [1, 100] (future poses given)")
-          ->capture_default_str();
+  CLI::Option* horizon = cmd->add_option("--horizon", args->horizon,
+                                         "Horizon length L in [1, 100] (future poses given)")
+                             ->capture_default_str();
   cmd->add_option("--resolution", args->resolution, "Voxel edge [m]")->capture_default_str();
   cmd->add_option("--set", args->options,
                   "Planner option key=value, repeatable: the keys of `vantage run --set` "
