@@ -423,12 +423,48 @@ def section_variant_axes(rep, root):
     rep.add("", VARIANT_NOTE + " λ_d readings and θ_max: docs/planning.md \"Ablation axes\".", "")
 
 
+# Sections of optional parts (reproduce_paper.sh --parts): their sweeps may be run on their own
+# and their section put into an existing report with --only NAME --into REPORT.md.
+OPTIONAL_SECTIONS = {"variant_axes": section_variant_axes}
+
+
+def update_section(results, name, report_path):
+    if report_path is None:
+        sys.exit("make_report.py: --only needs --into REPORT.md")
+    body = Report()
+    OPTIONAL_SECTIONS[name](body, results)
+    if not body.lines:
+        sys.exit(f"make_report.py: {results} has no records for section {name}")
+    section = "\n".join(body.lines).rstrip() + "\n"
+    heading = body.lines[0]
+    text = report_path.read_text()
+    start = text.find(heading + "\n")
+    if start >= 0:
+        end = text.find("\n## ", start + len(heading))
+        tail = text.find("\nFigures: `figures/`", start)
+        stop = min(x for x in (end, tail, len(text)) if x >= 0)
+        text = text[:start] + section + text[stop + 1:] if stop < len(text) else text[:start] + section
+    else:
+        anchor = text.rfind("\nFigures: `figures/`")
+        anchor = len(text) if anchor < 0 else anchor + 1
+        text = text[:anchor] + section + "\n" + text[anchor:]
+    report_path.write_text(text)
+    print(f"wrote section {name} ({len(body.lines)} lines) into {report_path}")
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("results", type=Path)
     ap.add_argument("--runtime-s", type=float)
     ap.add_argument("--parts", help="the experiments reproduce_paper.sh ran (its --parts)")
+    ap.add_argument("--only", choices=sorted(OPTIONAL_SECTIONS),
+                    help="regenerate one optional section from RESULTS and put it into --into "
+                         "(replacing that section if the report has it, else appending it)")
+    ap.add_argument("--into", type=Path, help="the report --only writes into")
     a = ap.parse_args()
+    if a.only is not None:
+        return update_section(a.results, a.only, a.into)
     rep = Report()
     root = a.results
     body = Report()
