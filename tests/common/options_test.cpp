@@ -135,6 +135,41 @@ TEST(OptionSchema, ErrorsNameKeyWhereAndProblem) {
   }
 }
 
+// Open ends exclude their bound, for reals and integers, and show as such in messages and
+// in Describe().
+TEST(OptionSchema, OpenBoundsExcludeTheBound) {
+  struct Open {
+    double width = 1.0;
+    int count = 2;
+  };
+  const OptionSchema<Open> schema =
+      OptionSchema<Open>()
+          .Add({.key = "width", .doc = "> 0", .lo = 0.0, .lo_open = true}, &Open::width)
+          .Add({.key = "count", .doc = "in [0, 10)", .lo = 0, .hi = 10, .hi_open = true},
+               &Open::count);
+  const struct {
+    const char* key;
+    const char* value;
+    const char* message;  // empty: accepted
+  } cases[] = {
+      {"width", "0", "t: key 'width': 0 is out of range (0, inf]"},
+      {"width", "-1", "t: key 'width': -1 is out of range (0, inf]"},
+      {"width", "1e-300", ""},
+      {"count", "10", "t: key 'count': 10 is out of range [0, 10)"},
+      {"count", "0", ""},
+      {"count", "9", ""},
+  };
+  for (const auto& c : cases) {
+    const std::map<std::string, std::string> v = {{c.key, c.value}};
+    Open o;
+    const Status st = schema.Read(MapOptionSource(v, "t"), &o);
+    EXPECT_EQ(st.message(), c.message) << c.key << "=" << c.value;
+  }
+  const std::vector<OptionInfo> info = schema.Describe();
+  EXPECT_EQ(info[0].range, "(0, inf]");
+  EXPECT_EQ(info[1].range, "[0, 10)");
+}
+
 TEST(OptionSchema, UnknownKeysOfAMapAreRejected) {
   const std::map<std::string, std::string> v = {{"steps", "5"}, {"stpes", "6"}};
   const MapOptionSource src(v, "--set");

@@ -134,6 +134,9 @@ struct OptionSpec {
   double scale = 1.0;
   // A written 0 means "unlimited": the member is set to +∞ (reals only).
   bool zero_is_unlimited = false;
+  // Open ends exclude the bound: lo = 0 with lo_open accepts any positive value ("(0, inf]").
+  bool lo_open = false;
+  bool hi_open = false;
 };
 
 namespace options_internal {
@@ -197,13 +200,22 @@ inline std::string BoundText(double b) {
   s << b;
   return s.str();
 }
-inline std::string RangeText(double lo, double hi) {
-  std::string out = "[";  // appended, not "[" + ...: g++ 12 -Wrestrict false positive
+inline std::string RangeText(double lo, double hi, bool lo_open = false, bool hi_open = false) {
+  // Appended, not "[" + ...: g++ 12 -Wrestrict false positive.
+  std::string out = lo_open ? "(" : "[";
   out += BoundText(lo);
   out += ", ";
   out += BoundText(hi);
-  out += "]";
+  out += hi_open ? ")" : "]";
   return out;
+}
+inline std::string RangeText(const OptionSpec& spec) {
+  return RangeText(spec.lo, spec.hi, spec.lo_open, spec.hi_open);
+}
+
+// Whether `x` lies in the spec's range (open ends excluded).
+inline bool InRange(const OptionSpec& spec, double x) {
+  return (spec.lo_open ? x > spec.lo : x >= spec.lo) && (spec.hi_open ? x < spec.hi : x <= spec.hi);
 }
 
 inline Status Bad(const OptionValue& v, const std::string& problem) {
@@ -247,9 +259,9 @@ class OptionSchema {
         if (!options_internal::ParseReal(v.text, &d)) {
           return options_internal::Bad(v, "expected a real number, got '" + v.text + "'");
         }
-        if (d < sp.lo || d > sp.hi) {
+        if (!options_internal::InRange(sp, d)) {
           return options_internal::Bad(
-              v, v.text + " is out of range " + options_internal::RangeText(sp.lo, sp.hi));
+              v, v.text + " is out of range " + options_internal::RangeText(sp));
         }
         if (sp.zero_is_unlimited && d == 0.0) {
           s->*member = std::numeric_limits<double>::infinity();
@@ -273,9 +285,9 @@ class OptionSchema {
               v, std::string(std::is_signed_v<T> ? "expected an integer" : "expected a non-negative integer") +
                      ", got '" + v.text + "'");
         }
-        if (static_cast<double>(i) < sp.lo || static_cast<double>(i) > sp.hi) {
-          return options_internal::Bad(v, v.text + " is out of range " +
-                                               options_internal::RangeText(sp.lo, sp.hi));
+        if (!options_internal::InRange(sp, static_cast<double>(i))) {
+          return options_internal::Bad(
+              v, v.text + " is out of range " + options_internal::RangeText(sp));
         }
         s->*member = i;
         return Status::Ok();
@@ -361,7 +373,7 @@ class OptionSchema {
       i.choices = f.choices;
       i.default_text = f.show(defaults);
       if (std::isfinite(f.spec.lo) || std::isfinite(f.spec.hi)) {
-        i.range = options_internal::RangeText(f.spec.lo, f.spec.hi);
+        i.range = options_internal::RangeText(f.spec);
       }
       i.unit = f.spec.unit;
       i.doc = f.spec.doc;
