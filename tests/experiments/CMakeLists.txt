@@ -35,7 +35,7 @@ set_tests_properties(world_stats_cli_bad_offset PROPERTIES
 add_test(NAME world_stats_cli_bad_world_file
          COMMAND vantage world-stats ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_world.yaml)
 set_tests_properties(world_stats_cli_bad_world_file PROPERTIES
-  PASS_REGULAR_EXPRESSION "vantage world-stats: error: [^\n]*bad_world\\.yaml:5: world\\.terrain\\.amplitude")
+  PASS_REGULAR_EXPRESSION "vantage world-stats: error: [^\n]*bad_world\\.yaml:5: key 'world\\.terrain\\.amplitude'")
 add_test(NAME world_stats_cli_bad_world_fails
          COMMAND vantage world-stats ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_world.yaml)
 set_tests_properties(world_stats_cli_bad_world_fails PROPERTIES WILL_FAIL TRUE)

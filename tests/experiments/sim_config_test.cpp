@@ -54,42 +54,190 @@ TEST(SimConfig, MinimalConfigLoadsWithDefaults) {
   EXPECT_DOUBLE_EQ(c->baseline.Length(), 5.0);
 }
 
+// Every message names file, line and key path: the schema's form "file:line: key 'k': ..." for
+// values, the options sources' "file:line: unknown key 'k' (valid: ...)" for unknown keys.
 TEST(SimConfig, ErrorsNameFileLineAndKey) {
   ExpectError(Edit("    amplitude: 0.1", "    amplitud: 0.1"),
-              "test.yaml:5: world.terrain.amplitud: unknown key");
-  ExpectError(Edit("    amplitude: 0.1", "    amplitude: high"),
-              "test.yaml:5: world.terrain.amplitude: expected a number");
-  ExpectError(Edit("    amplitude: 0.1", "    amplitude: -1"),
-              "test.yaml:5: world.terrain.amplitude: must be >= 0 (got -1)");
-  ExpectError(Edit("    type: rough", "    type: bumpy"), "test.yaml:4: world.terrain.type");
+              "test.yaml:5: unknown key 'world.terrain.amplitud' (valid: amplitude, base_height, "
+              "components, hills, type, wavelength)");
   ExpectError(Edit("  bounds: {min: [-10, -10], max: [10, 10]}\n", ""),
-              "world.bounds: missing required key");
+              "key 'world.bounds': missing required key");
   ExpectError(Edit("max: [10, 10]", "max: [10]"),
-              "test.yaml:2: world.bounds.max: expected a list of 2 numbers");
+              "test.yaml:2: key 'world.bounds.max': expected a list of 2 numbers");
   ExpectError(Edit("[[0, 0], [5, 0]]", "[[0, 0], [50, 0]]"),
-              "test.yaml:7: trajectory.waypoints[1]: waypoint lies outside world.bounds");
-  ExpectError(Edit("trajectory:\n", "trajectory:\n  closed: maybe\n"),
-              "test.yaml:7: trajectory.closed: expected true or false");
+              "test.yaml:7: key 'trajectory.waypoints[1]': waypoint lies outside world.bounds");
   // The path runs along +x at y = 9.7; positive offsets go left (+y, the default side).
   ExpectError(Edit("[[0, 0], [5, 0]]", "[[0, 9.7], [5, 9.7]]\n  offsets: [0.1, 0.5]"),
-              "test.yaml:8: trajectory.offsets[1]: trajectory offset by 0.5 m: waypoint 0");
-  ExpectError(std::string(kMinimal) + "extra: 1\n", "test.yaml:8: extra: unknown key");
+              "test.yaml:8: key 'trajectory.offsets[1]': trajectory offset by 0.5 m: waypoint 0");
+  ExpectError(std::string(kMinimal) + "extra: 1\n",
+              "test.yaml:8: unknown key 'extra' (valid: trajectory, world)");
   ExpectError(Edit("  terrain:", "  surfaces: {grass: {density: 3}}\n  terrain:"),
-              "test.yaml:3: world.surfaces.grass.density: replaced by keypoint_density");
+              "test.yaml:3: key 'world.surfaces.grass.density': replaced by keypoint_density");
   ExpectError(Edit("  terrain:", "  surfaces: {water: {keypoint_density: 3}}\n  terrain:"),
-              "test.yaml:3: world.surfaces.water: water has no landmarks");
+              "test.yaml:3: key 'world.surfaces.water': water has no landmarks");
   ExpectError(
       Edit("  terrain:", "  surfaces: {grass: {keypoint_density: 3, texture: [0.9, 0.2]}}\n  terrain:"),
-      "test.yaml:3: world.surfaces.grass.texture: need min <= max");
-  ExpectError(Edit("  terrain:",
-                   "  regions:\n    - {surface: water, disc: {center: [0, 0], radius: 0}}\n"
-                   "  terrain:"),
-              "test.yaml:4: world.regions[0].disc.radius: must be > 0 (got 0)");
+      "test.yaml:3: key 'world.surfaces.grass.texture': need min <= max");
   ExpectError(Edit("  terrain:",
                    "  objects:\n    - {type: tree, position: [0, 0], size: [1, 1, 1]}\n"
                    "  terrain:"),
-              "test.yaml:4: world.objects[0].size: unknown key");
+              "test.yaml:4: unknown key 'world.objects[0].size' (valid: crown_radius, "
+              "descriptor.prototypes, descriptor.spread, keypoint_density, name, position, "
+              "texture, trunk_height, trunk_radius, type)");
+  ExpectError(Edit("  terrain:", "  regions:\n    - {disc: {center: [0, 0], radius: 1}}\n  terrain:"),
+              "test.yaml:4: key 'world.regions[0].surface': missing required key");
   ExpectError("world: [1, 2\n", "test.yaml:");  // YAML syntax error
+}
+
+// A wrong type, in every value type the world files have.
+TEST(SimConfig, WrongTypesNameFileLineAndKey) {
+  ExpectError(Edit("    amplitude: 0.1", "    amplitude: high"),
+              "test.yaml:5: key 'world.terrain.amplitude': expected a real number, got 'high'");
+  ExpectError(Edit("trajectory:\n", "trajectory:\n  closed: maybe\n"),
+              "test.yaml:7: key 'trajectory.closed': expected a boolean, got 'maybe'");
+  ExpectError(Edit("  terrain:", "  seed: -3\n  terrain:"),
+              "test.yaml:3: key 'world.seed': expected a non-negative integer, got '-3'");
+  ExpectError(Edit("    amplitude: 0.1", "    components: 2.5"),
+              "test.yaml:5: key 'world.terrain.components': expected an integer, got '2.5'");
+  ExpectError(Edit("    type: rough", "    type: bumpy"),
+              "test.yaml:4: key 'world.terrain.type': 'bumpy' is not one of: flat, rough");
+  ExpectError(Edit("  terrain:", "  background: object\n  terrain:"),
+              "test.yaml:3: key 'world.background': 'object' is not one of: grass, textureless, "
+              "water");
+  ExpectError(Edit("trajectory:\n", "trajectory:\n  positive_offset_side: up\n"),
+              "test.yaml:7: key 'trajectory.positive_offset_side': 'up' is not one of: left, right");
+  ExpectError(Edit("  terrain:", "  objects:\n    - {type: bush, position: [0, 0]}\n  terrain:"),
+              "test.yaml:4: key 'world.objects[0].type': 'bush' is not one of: tree, stele");
+  // A list where a number belongs, a list where a name belongs, a value where a mapping does.
+  ExpectError(Edit("    amplitude: 0.1", "    amplitude: [0.1]"),
+              "test.yaml:5: key 'world.terrain.amplitude': expected a real number, got '[0.1]'");
+  ExpectError(Edit("  terrain:", "  name: [a, b]\n  terrain:"),
+              "test.yaml:3: key 'world.name': expected a single value, got '[a, b]'");
+  ExpectError(Edit("  terrain:", "  surfaces: {grass: {descriptor: 5}}\n  terrain:"),
+              "test.yaml:3: key 'world.surfaces.grass.descriptor': expected a mapping");
+  ExpectError(Edit("max: [10, 10]", "max: [10, ten]"),
+              "test.yaml:2: key 'world.bounds.max[1]': expected a real number, got 'ten'");
+}
+
+// Out of range: closed bounds, open bounds (> 0) and list elements, each with the range.
+TEST(SimConfig, OutOfRangeNamesFileLineKeyAndRange) {
+  ExpectError(Edit("    amplitude: 0.1", "    amplitude: -1"),
+              "test.yaml:5: key 'world.terrain.amplitude': -1 is out of range [0, inf]");
+  ExpectError(Edit("    amplitude: 0.1", "    wavelength: 0"),
+              "test.yaml:5: key 'world.terrain.wavelength': 0 is out of range (0, inf]");
+  ExpectError(Edit("    amplitude: 0.1", "    components: 65"),
+              "test.yaml:5: key 'world.terrain.components': 65 is out of range [1, 64]");
+  ExpectError(Edit("  terrain:",
+                   "  regions:\n    - {surface: water, disc: {center: [0, 0], radius: 0}}\n"
+                   "  terrain:"),
+              "test.yaml:4: key 'world.regions[0].disc.radius': 0 is out of range (0, inf]");
+  ExpectError(Edit("  terrain:",
+                   "  surfaces:\n    textureless: {descriptor: {spread: 0.6}}\n  terrain:"),
+              "test.yaml:4: key 'world.surfaces.textureless.descriptor.spread': 0.6 is out of "
+              "range [0, 0.5]");
+  ExpectError(Edit("  terrain:",
+                   "  objects:\n    - {type: stele, position: [0, 0], size: [1, -1, 1]}\n"
+                   "  terrain:"),
+              "test.yaml:4: key 'world.objects[0].size[1]': -1 is out of range (0, inf]");
+  ExpectError(Edit("  terrain:", "  surfaces: {grass: {texture: [0.5, 1.5]}}\n  terrain:"),
+              "test.yaml:3: key 'world.surfaces.grass.texture[1]': 1.5 is out of range [0, 1]");
+  ExpectError(Edit("    amplitude: 0.1",
+                   "    amplitude: 0.1\n    hills:\n      - {center: [1, 2], radius: -2}"),
+              "test.yaml:7: key 'world.terrain.hills[0].radius': -2 is out of range (0, inf]");
+}
+
+// Every key of every element, each set to a value other than its default, reads into its
+// member (the expected values are the literals of the text).
+TEST(SimConfig, EveryKeyReadsIntoItsMember) {
+  const char* yaml = R"(world:
+  name: every
+  seed: 7
+  bounds: {min: [-20, -15], max: [20, 15]}
+  background: textureless
+  surfaces:
+    grass: {keypoint_density: 1.5, texture: [0.25, 0.75], descriptor: {prototypes: 3, spread: 0.125}}
+    textureless: {keypoint_density: 0.5, texture: [0.0, 0.5], descriptor: {prototypes: 2, spread: 0.0625}}
+  terrain: {type: rough, base_height: 0.5, amplitude: 0.2, wavelength: 5, components: 4,
+            hills: [{center: [1, 2], height: -0.5, radius: 3}]}
+  regions:
+    - {name: pool, surface: water, priority: 2, disc: {center: [-3, 4], radius: 2.5}}
+    - {name: pad, surface: grass, polygon: [[0, 0], [4, 0], [4, 4]]}
+  objects:
+    - {name: oak, type: tree, position: [5, 6], trunk_radius: 0.3, trunk_height: 3,
+       crown_radius: 2, keypoint_density: 2.5, texture: [0.125, 0.875],
+       descriptor: {prototypes: 5, spread: 0.375}}
+    - {name: s1, type: stele, position: [-5, -6], size: [2, 0.5, 3], yaw: 0.25}
+trajectory:
+  closed: true
+  positive_offset_side: right
+  offsets: [0.5, -0.25]
+  waypoints: [[-10, -5], [10, -5], [10, 5], [-10, 5]]
+)";
+  StatusOr<WorldConfig> c = LoadWorldConfigFromString(yaml, "every.yaml");
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  const WorldOptions& w = c->world;
+  EXPECT_EQ(w.name, "every");
+  EXPECT_EQ(w.seed, 7u);
+  EXPECT_EQ(w.bounds_min, Eigen::Vector2d(-20, -15));
+  EXPECT_EQ(w.bounds_max, Eigen::Vector2d(20, 15));
+  EXPECT_EQ(w.background, SurfaceClass::kTextureless);
+  EXPECT_EQ(w.grass.keypoint_density, 1.5);
+  EXPECT_EQ(w.grass.texture_min, 0.25);
+  EXPECT_EQ(w.grass.texture_max, 0.75);
+  EXPECT_EQ(w.grass.descriptor_prototypes, 3);
+  EXPECT_EQ(w.grass.descriptor_spread, 0.125);
+  EXPECT_EQ(w.textureless.keypoint_density, 0.5);
+  EXPECT_EQ(w.textureless.texture_min, 0.0);
+  EXPECT_EQ(w.textureless.texture_max, 0.5);
+  EXPECT_EQ(w.textureless.descriptor_prototypes, 2);
+  EXPECT_EQ(w.textureless.descriptor_spread, 0.0625);
+  EXPECT_EQ(w.terrain.kind, TerrainKind::kRough);
+  EXPECT_EQ(w.terrain.base_height, 0.5);
+  EXPECT_EQ(w.terrain.amplitude, 0.2);
+  EXPECT_EQ(w.terrain.wavelength, 5.0);
+  EXPECT_EQ(w.terrain.components, 4);
+  ASSERT_EQ(w.terrain.hills.size(), 1u);
+  EXPECT_EQ(w.terrain.hills[0].center, Eigen::Vector2d(1, 2));
+  EXPECT_EQ(w.terrain.hills[0].height, -0.5);
+  EXPECT_EQ(w.terrain.hills[0].radius, 3.0);
+  ASSERT_EQ(w.regions.size(), 2u);
+  EXPECT_EQ(w.regions[0].name, "pool");
+  EXPECT_EQ(w.regions[0].surface, SurfaceClass::kWater);
+  EXPECT_EQ(w.regions[0].priority, 2);
+  ASSERT_TRUE(w.regions[0].disc.has_value());
+  EXPECT_EQ(w.regions[0].disc->center, Eigen::Vector2d(-3, 4));
+  EXPECT_EQ(w.regions[0].disc->radius, 2.5);
+  EXPECT_EQ(w.regions[1].name, "pad");
+  EXPECT_EQ(w.regions[1].surface, SurfaceClass::kGrass);
+  EXPECT_EQ(w.regions[1].priority, 0);
+  EXPECT_FALSE(w.regions[1].disc.has_value());
+  EXPECT_EQ(w.regions[1].polygon,
+            (std::vector<Eigen::Vector2d>{{0, 0}, {4, 0}, {4, 4}}));
+  ASSERT_EQ(w.objects.size(), 2u);
+  const ObjectSpec& oak = w.objects[0];
+  EXPECT_EQ(oak.name, "oak");
+  EXPECT_EQ(oak.kind, ObjectKind::kTree);
+  EXPECT_EQ(oak.position, Eigen::Vector2d(5, 6));
+  EXPECT_EQ(oak.trunk_radius, 0.3);
+  EXPECT_EQ(oak.trunk_height, 3.0);
+  EXPECT_EQ(oak.crown_radius, 2.0);
+  EXPECT_EQ(oak.model.keypoint_density, 2.5);
+  EXPECT_EQ(oak.model.texture_min, 0.125);
+  EXPECT_EQ(oak.model.texture_max, 0.875);
+  EXPECT_EQ(oak.model.descriptor_prototypes, 5);
+  EXPECT_EQ(oak.model.descriptor_spread, 0.375);
+  const ObjectSpec& stele = w.objects[1];
+  EXPECT_EQ(stele.name, "s1");
+  EXPECT_EQ(stele.kind, ObjectKind::kStele);
+  EXPECT_EQ(stele.position, Eigen::Vector2d(-5, -6));
+  EXPECT_EQ(stele.size, Eigen::Vector3d(2, 0.5, 3));
+  EXPECT_EQ(stele.yaw, 0.25);
+  EXPECT_EQ(stele.model.keypoint_density, DefaultObjectModel().keypoint_density);
+  EXPECT_TRUE(c->baseline.closed());
+  EXPECT_EQ(c->positive_offset_side, OffsetSide::kRight);
+  EXPECT_EQ(c->offsets, (std::vector<double>{0.5, -0.25}));
+  EXPECT_EQ(c->baseline.waypoints().size(), 4u);
+  EXPECT_EQ(c->baseline.waypoints()[2], Eigen::Vector2d(10, 5));
 }
 
 TEST(SimConfig, MissingFileIsAnIoError) {

@@ -26,23 +26,48 @@
 //     offsets: [0.6, 0.3, 0, -0.3, -0.6]     # the study's offsets (optional)
 //     waypoints: [[-13, -6.5], [13, -6.5], ...]
 //
-// Errors (unknown key, wrong type, out-of-range value, missing required key, a trajectory or
-// offset trajectory leaving the bounds) are Status values whose message reads
-//   "<file>:<line>: <key.path>: <what>", e.g. "sim1.yaml:12: world.terrain.amplitude: must be
-//   >= 0 (got -1)".
+// The scalar keys of each element (world, surfaces, terrain, hill, region, object, trajectory)
+// are declared once in an options schema (vantage/common/options.h) and read through
+// YamlOptionSource; the lists are walked around them. Errors (wrong type, out-of-range value,
+// missing required key, a trajectory or offset trajectory leaving the bounds) are
+// InvalidArgument Status values naming file, line and key path, in the schema's form
+//   "sim1.yaml:12: key 'world.terrain.amplitude': -1 is out of range [0, inf]"
+// and an unknown key as the options sources say it
+//   "sim1.yaml:12: unknown key 'world.terrain.amplitud' (valid: amplitude, base_height, ...)";
+// YAML syntax errors and repeated keys are ParseErrors (LoadYaml).
 //
 //   StatusOr<WorldConfig> c = LoadWorldConfig("configs/worlds/sim1.yaml");
 //   StatusOr<World> w = World::Create(c->world);
 //   StatusOr<Polyline> path = c->TrajectoryWithOffset(-0.6);
 
+#include <array>
 #include <string>
 #include <vector>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/common/status.h"
 #include "vantage/experiments/sim/trajectory.h"
 #include "vantage/experiments/sim/world.h"
 
 namespace vantage::sim {
+
+// The names world files give the enums (vantage/common/enum_names.h; the schema reads them).
+constexpr std::array<EnumName<TerrainKind>, 2> EnumNames(TerrainKind) {
+  return {{{TerrainKind::kFlat, "flat"}, {TerrainKind::kRough, "rough"}}};
+}
+constexpr std::array<EnumName<ObjectKind>, 2> EnumNames(ObjectKind) {
+  return {{{ObjectKind::kTree, "tree"}, {ObjectKind::kStele, "stele"}}};
+}
+constexpr std::array<EnumName<OffsetSide>, 2> EnumNames(OffsetSide) {
+  return {{{OffsetSide::kLeft, "left"}, {OffsetSide::kRight, "right"}}};
+}
+// The ground classes only (as ParseGroundSurfaceClass): a region or the background cannot be
+// an object, so Name(SurfaceClass::kObject) is "?" — SurfaceClassName() names every class.
+constexpr std::array<EnumName<SurfaceClass>, 3> EnumNames(SurfaceClass) {
+  return {{{SurfaceClass::kGrass, "grass"},
+           {SurfaceClass::kTextureless, "textureless"},
+           {SurfaceClass::kWater, "water"}}};
+}
 
 struct WorldConfig {
   std::string source;  // file name (or the name given to LoadWorldConfigFromString)
