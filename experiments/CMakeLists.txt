@@ -2,7 +2,7 @@
 # the `vantage` command-line tool (cli/). The SLAM never sees the simulator: the two meet
 # only in the Frame (frame.h) and in the runner.
 #
-#   vantage::config       layered YAML configuration, the YAML loader     -> common
+#   vantage::config       layered YAML configuration, YAML loader/source  -> common
 #   vantage::frame        INTERFACE: the camera -> SLAM measurement types (frame.h)
 #   vantage::sim          world, robot, gimbal, camera simulator          -> frame, common (config privately)
 #   vantage::slam         the RGB-D SLAM estimator                        -> frame, common
@@ -11,7 +11,8 @@
 set(vantage_experiments_include ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 vantage_module(config INCLUDE_ROOT ${vantage_experiments_include}
-               HEADERS vantage/experiments/config.h vantage/experiments/yaml_load.h)
+               HEADERS vantage/experiments/config.h vantage/experiments/yaml_load.h
+                       vantage/experiments/yaml_option_source.h)
 target_link_libraries(vantage_config PUBLIC vantage::common yaml-cpp)
 
 vantage_module(frame INTERFACE INCLUDE_ROOT ${vantage_experiments_include}
