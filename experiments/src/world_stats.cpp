@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "vantage/experiments/json_number.h"
 #include "vantage/experiments/sim/simulator.h"
 
 namespace vantage {
@@ -15,23 +16,6 @@ std::string Fixed(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;
-}
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
 }
 
 ImageClass ClassOfHit(const std::optional<sim::RayHit>& hit) {
@@ -233,25 +217,33 @@ std::string WorldStatsText(const WorldStats& s) {
 }
 
 std::string WorldStatsJson(const WorldStats& s) {
-  std::ostringstream o;
+  // ordered_json: the keys in the order of the struct; numbers as run records write them.
   const WorldStatsSummary& m = s.summary;
-  o << "{\n  \"world\": " << JsonString(s.world) << ",\n  \"source\": " << JsonString(s.source)
-    << ",\n  \"offset\": " << Fixed(s.options.offset, 6) << ",\n  \"yaw\": "
-    << Fixed(s.options.yaw, 6) << ",\n  \"pitch\": " << Fixed(s.pitch, 6)
-    << ",\n  \"stride\": " << s.options.stride << ",\n  \"seed\": " << s.options.seed
-    << ",\n  \"frames\": " << m.frames << ",\n  \"path_length\": " << Fixed(m.path_length, 4)
-    << ",\n  \"shares\": {";
+  nlohmann::ordered_json shares = nlohmann::ordered_json::object();
   for (int k = 0; k < kNumImageClasses; ++k) {
     const ClassSummary& c = m.classes[k];
-    o << (k ? "," : "") << "\n    " << JsonString(ImageClassName(static_cast<ImageClass>(k)))
-      << ": {\"mean\": " << Fixed(c.mean, 6) << ", \"min\": " << Fixed(c.min, 6)
-      << ", \"max\": " << Fixed(c.max, 6) << "}";
+    shares[ImageClassName(static_cast<ImageClass>(k))] = {{"mean", JsonNumber(c.mean)},
+                                                          {"min", JsonNumber(c.min)},
+                                                          {"max", JsonNumber(c.max)}};
   }
-  o << "\n  },\n  \"water_threshold\": " << Fixed(m.water_threshold, 6)
-    << ",\n  \"frames_water_above\": " << Fixed(m.frames_water_above, 6)
-    << ",\n  \"longest_water_stretch\": " << Fixed(m.longest_water_stretch, 4)
-    << ",\n  \"frames_without_grass\": " << Fixed(m.frames_without_grass, 6) << "\n}\n";
-  return o.str();
+  nlohmann::ordered_json j;
+  j["world"] = s.world;
+  j["source"] = s.source;
+  j["offset"] = JsonNumber(s.options.offset);
+  j["yaw"] = JsonNumber(s.options.yaw);
+  j["pitch"] = JsonNumber(s.pitch);
+  j["stride"] = s.options.stride;
+  j["seed"] = s.options.seed;
+  j["frames"] = m.frames;
+  j["path_length"] = JsonNumber(m.path_length);
+  j["shares"] = std::move(shares);
+  j["water_threshold"] = JsonNumber(m.water_threshold);
+  j["frames_water_above"] = JsonNumber(m.frames_water_above);
+  j["longest_water_stretch"] = JsonNumber(m.longest_water_stretch);
+  j["frames_without_grass"] = JsonNumber(m.frames_without_grass);
+  // UTF-8 as is; bytes that are no UTF-8 (a world file's name) become U+FFFD, not an exception.
+  return j.dump(2, ' ', /*ensure_ascii=*/false, nlohmann::ordered_json::error_handler_t::replace) +
+         "\n";
 }
 
 std::string WorldStatsCsv(const WorldStats& s) {

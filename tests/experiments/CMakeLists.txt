@@ -27,7 +27,7 @@ set_tests_properties(world_stats_cli_mapping_eval PROPERTIES
 add_test(NAME world_stats_cli_json
          COMMAND vantage world-stats sim2 --stride 32 --json)
 set_tests_properties(world_stats_cli_json PROPERTIES
-  PASS_REGULAR_EXPRESSION "\"world\": \"sim2\".*\"frames\": 1[45][0-9][0-9],.*\"water\": \\{\"mean\": 0\\.[0-9]+")
+  PASS_REGULAR_EXPRESSION "\"world\": \"sim2\".*\"frames\": 1[45][0-9][0-9],.*\"water\": \\{[^}]*\"mean\": 0\\.[0-9]+")
 add_test(NAME world_stats_cli_bad_offset
          COMMAND vantage world-stats sim1 --offset 9)
 set_tests_properties(world_stats_cli_bad_offset PROPERTIES

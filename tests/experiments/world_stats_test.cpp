@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <nlohmann/json.hpp>
 #include <numbers>
 
 namespace vantage {
@@ -190,7 +192,45 @@ TEST(WorldStats, CsvHasOneRowPerFrame) {
             0u);
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')),
             s.frames.size() + 1);
-  EXPECT_NE(WorldStatsJson(s).find("\"world\": \"mapping_eval\""), std::string::npos);
+}
+
+// The JSON summary read back with an independent parser: every field equals the struct's
+// value exactly (numbers are written so that they read back to the same double).
+TEST(WorldStats, JsonReadsBackToTheSummary) {
+  const WorldStats s = Stats(LoadWorld("mapping_eval.yaml"), 0.25, 0.1, 32);
+  const WorldStatsSummary& m = s.summary;
+  const nlohmann::json j = nlohmann::json::parse(WorldStatsJson(s));
+  EXPECT_EQ(j.at("world").get<std::string>(), "mapping_eval");
+  EXPECT_EQ(j.at("source").get<std::string>(), s.source);
+  EXPECT_EQ(j.at("offset").get<double>(), 0.25);
+  EXPECT_EQ(j.at("yaw").get<double>(), 0.1);
+  EXPECT_EQ(j.at("pitch").get<double>(), s.pitch);
+  EXPECT_EQ(j.at("stride").get<int>(), 32);
+  EXPECT_EQ(j.at("seed").get<std::uint64_t>(), s.options.seed);
+  EXPECT_EQ(j.at("frames").get<int>(), static_cast<int>(s.frames.size()));
+  EXPECT_EQ(j.at("path_length").get<double>(), m.path_length);
+  ASSERT_EQ(j.at("shares").size(), static_cast<std::size_t>(kNumImageClasses));
+  for (int k = 0; k < kNumImageClasses; ++k) {
+    const nlohmann::json& c = j.at("shares").at(ImageClassName(static_cast<ImageClass>(k)));
+    EXPECT_EQ(c.at("mean").get<double>(), m.classes[k].mean) << k;
+    EXPECT_EQ(c.at("min").get<double>(), m.classes[k].min) << k;
+    EXPECT_EQ(c.at("max").get<double>(), m.classes[k].max) << k;
+  }
+  // The grass share of this world is neither 0 nor 1: a non-integral number is checked too.
+  EXPECT_GT(m.classes[static_cast<int>(ImageClass::kGrass)].mean, 0.1);
+  EXPECT_EQ(j.at("water_threshold").get<double>(), m.water_threshold);
+  EXPECT_EQ(j.at("frames_water_above").get<double>(), m.frames_water_above);
+  EXPECT_EQ(j.at("longest_water_stretch").get<double>(), m.longest_water_stretch);
+  EXPECT_EQ(j.at("frames_without_grass").get<double>(), m.frames_without_grass);
+  EXPECT_EQ(j.size(), 14u);  // no other fields
+}
+
+// A world name with quotes, a backslash and a control character stays valid JSON.
+TEST(WorldStats, JsonEscapesNames) {
+  WorldStats s;
+  s.world = "a \"b\" \\ c\td";
+  const nlohmann::json j = nlohmann::json::parse(WorldStatsJson(s));
+  EXPECT_EQ(j.at("world").get<std::string>(), s.world);
 }
 
 }  // namespace

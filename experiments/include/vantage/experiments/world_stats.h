@@ -100,7 +100,12 @@ WorldStatsSummary SummarizeWorldStats(const std::vector<WorldStatsFrame>& frames
                                       double water_threshold);
 
 std::string WorldStatsText(const WorldStats& stats);  // human-readable summary
-std::string WorldStatsJson(const WorldStats& stats);  // summary (no per-frame rows)
+// The summary (no per-frame rows) as one JSON object, written with nlohmann-json as run
+// records are: world, source, offset, yaw, pitch, stride, seed, frames, path_length,
+// shares.{water,...}.{mean,min,max}, water_threshold, frames_water_above,
+// longest_water_stretch, frames_without_grass; numbers as vantage/experiments/json_number.h
+// writes them (they read back to the same double).
+std::string WorldStatsJson(const WorldStats& stats);
 // Header: frame,time,arc_length,x,y,z,heading,water,grass,textureless,object,out_of_range
 std::string WorldStatsCsv(const WorldStats& stats);
 
