@@ -1,0 +1,132 @@
+#pragma once
+// Private to the renderer (experiments/src/sim/render/): the state behind Renderer and the
+// declarations its source files share. renderer.cpp holds the public Renderer and
+// RenderOptions::IsValid; scene.cpp the Embree scene (meshes) and ray casting; shading.cpp the
+// surface raster, the texture and the shading; sensor_effects.cpp depth noise and motion blur.
+
+#include <embree3/rtcore.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "vantage/common/status.h"
+#include "vantage/experiments/sim/raycast.h"
+#include "vantage/experiments/sim/renderer.h"
+
+namespace vantage::sim {
+
+struct Renderer::Impl {
+  enum class Material : std::uint8_t { kSky, kGrass, kTextureless, kWater, kBark, kFoliage };
+  struct GeometryInfo {
+    int object_index = -1;  // -1: terrain
+    HitPart part = HitPart::kTerrain;
+  };
+  using Rgb = std::array<float, 3>;
+  struct RasterCell {
+    SurfaceClass surface;
+    bool near_boundary;  // a neighbouring cell (8-neighbourhood) has another class
+  };
+  struct Octave {
+    double wavelength;    // λ [m]
+    double cos_f, sin_f;  // cos, sin of the octave's rotation, times its frequency 1/λ
+    double offset_x, offset_y;
+  };
+  struct Hit {
+    bool hit = false;
+    double t = 0.0;
+    Eigen::Vector3d point, normal;
+    Material material = Material::kSky;
+  };
+  // The primary rays of one image row, by column: Embree's hit, the unit direction and the
+  // norm of K^-1 (u, v, 1) (to turn ray lengths into depths z).
+  struct PrimaryRow {
+    explicit PrimaryRow(int width)
+        : rays(static_cast<std::size_t>(width)),
+          dirs(static_cast<std::size_t>(width)),
+          dnorm(static_cast<std::size_t>(width)) {}
+    std::vector<RTCRayHit> rays;
+    std::vector<Eigen::Vector3d> dirs;
+    std::vector<double> dnorm;
+  };
+
+  // Texture lattice: kLattice² uniform values in [−1, 1], wrapped (value noise). 256: a repeat
+  // every 256 wavelengths, far beyond any view at every octave (rotated and offset per octave).
+  static constexpr int kLattice = 256;
+  // Display encoding: sRGB-like gamma 1/2.2 through a lookup table of kGammaTable entries over
+  // linear [0, 1].
+  static constexpr int kGammaTable = 4096;
+
+  const World* world = nullptr;
+  RenderOptions options;
+  ObserverOptions sensor;
+  std::uint64_t seed = 0;
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  std::vector<GeometryInfo> geometries;  // by Embree geometry id
+  // Placed objects (ray_shapes.h placement).
+  std::vector<double> base_z;
+  std::vector<Eigen::Vector3d> crown_centre;
+  // Surface raster.
+  Eigen::Vector2d raster_min;
+  int raster_cols = 0, raster_rows = 0;
+  std::vector<RasterCell> raster;
+  // Texture.
+  std::vector<float> lattice;
+  std::vector<Octave> octaves;
+  double noise_norm = 1.0;
+  std::vector<float> persistent_depth_noise;  // per pixel, standard normal
+  std::array<std::uint8_t, kGammaTable + 1> gamma{};
+  Eigen::Vector3d sun;
+
+  ~Impl();
+
+  // Renderer::Create's steps, in this order (the texture draws from the seed's stream).
+  Status BuildTerrainMesh();    // scene.cpp
+  Status BuildObjectMeshes();   // scene.cpp
+  Status BuildSurfaceRaster();  // shading.cpp
+  void BuildTexture();          // shading.cpp
+  void BuildSensorTables();     // sensor_effects.cpp: persistent depth noise, gamma table
+
+  // Ray casting (scene.cpp).
+  Hit Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_far) const;
+  Hit Resolve(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const RTCRayHit& rh) const;
+  // Casts row v's primary rays from `origin` with camera rotation R into `row`.
+  void TracePrimaryRow(const Eigen::Vector3d& origin, const Eigen::Matrix3d& R, int v,
+                       PrimaryRow* row) const;
+
+  // Shading (shading.cpp).
+  SurfaceClass SurfaceAt(double x, double y) const;
+  static long long FastFloor(double x);
+  double ValueNoise(double x, double y) const;
+  // Band-limited fractal noise at surface coordinates (x, y) [m] for a pixel footprint [m];
+  // roughly unit variance when every octave is resolved.
+  double Fractal(double x, double y, double footprint) const;
+  // Tri-planar fractal noise for object surfaces (no parametrisation needed).
+  double Fractal3(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double footprint) const;
+  static Rgb Scale(const std::array<float, 3>& c, double k);
+  Rgb Sky(const Eigen::Vector3d& d) const;
+  double Footprint(const Hit& h, const Eigen::Vector3d& d, double focal) const;
+  // Colour of a hit seen along d, without reflections.
+  Rgb ShadeDiffuse(const Hit& h, const Eigen::Vector3d& d, double footprint) const;
+  // Colour of a hit seen along d, with the water's reflection.
+  Rgb Shade(const Hit& h, const Eigen::Vector3d& d, double focal) const;
+
+  // Sensor effects (sensor_effects.cpp).
+  // Replaces each valid depth by the disparity model's noisy depth of frame `frame_index`.
+  void AddDepthNoise(int frame_index, std::vector<float>* depth) const;
+  // The linear image blurred along each pixel's image velocity (see renderer.h), or an empty
+  // vector when there is no blur (off, no exposure or no motion).
+  std::vector<float> MotionBlur(const std::vector<float>& linear, const std::vector<float>& z_true,
+                                const CameraTwist& twist) const;
+
+  std::uint8_t Encode(float linear) const {
+    const double x = std::clamp(static_cast<double>(linear), 0.0, 1.0);
+    return gamma[static_cast<std::size_t>(x * kGammaTable + 0.5)];
+  }
+};
+
+}  // namespace vantage::sim
