@@ -132,6 +132,57 @@ void MarkLost(const sim::SimulatedFrame& frame, const TrackResult& track, LoopRe
                  " inliers)";
 }
 
+// The closed-loop view of a tracked frame at the estimated poses (no map, no landing point).
+ClosedLoopView TrackedView(const sim::SimulatedFrame& frame, const TrackResult& track,
+                           const Eigen::Isometry3d& T_wb_est) {
+  ClosedLoopView view;
+  view.time = frame.observation.frame.time;
+  view.distance = frame.base.arc_length;
+  view.base_pose = T_wb_est;
+  view.camera_pose = track.pose;
+  return view;
+}
+
+// What a planning cycle reads and updates besides the loop's tallies.
+struct PlanningCycle {
+  const Settings& s;
+  const ClosedLoopObserver& observer;
+  Planner& planner;
+  sim::Simulator& simulator;
+  const InformationMap& map;
+  std::optional<Eigen::Vector3d> previous_landing = std::nullopt;  // the last plan's
+};
+
+// One planning cycle at the tracked frame: plan from the estimate, record the plan, report it
+// to the observer and command the gimbal.
+Status PlanAndCommandGimbal(PlanningCycle& c, const sim::SimulatedFrame& frame,
+                            const TrackResult& track, const Eigen::Isometry3d& T_wb_est,
+                            LoopResult* out) {
+  const Frame& f = frame.observation.frame;
+  const double t = f.time;
+  const PlanningInput input =
+      MakePlanningInput(c.simulator, &c.map, t, c.s.planning_period, T_wb_est, c.previous_landing);
+  const PlanResult plan = c.planner.Plan(input);
+  if (plan.status == PlanStatus::kFailed) {
+    return Status::NumericalFailure("planner " + c.s.planner + " failed at t = " +
+                                    std::to_string(t) + ": " + plan.message);
+  }
+  RecordPlan(plan, t, out);
+  c.previous_landing = plan.landing_point;
+  if (c.observer.on_planning_cycle) {
+    ClosedLoopView view = TrackedView(frame, track, T_wb_est);
+    view.map = &c.map;
+    view.landing_point = plan.landing_point;
+    VANTAGE_RETURN_IF_ERROR(c.observer.on_planning_cycle(view));
+  }
+  const auto [yaw_command, pitch_command] =
+      GimbalCommand(c.s, plan, track.pose.translation(), f.gimbal_yaw);
+  c.simulator.CommandGimbal(yaw_command, pitch_command);
+  out->gimbal_log.push_back(
+      {t, frame.base.arc_length, yaw_command, frame.gimbal.yaw, frame.gimbal.pitch});
+  return Status::Ok();
+}
+
 }  // namespace
 
 StatusOr<LoopResult> RunLoop(const Settings& s, const ClosedLoopObserver& observer) {
@@ -156,10 +207,10 @@ StatusOr<LoopResult> RunLoop(const Settings& s, const ClosedLoopObserver& observ
   std::optional<RgbdSlam> slam;
 
   LoopResult out;
-  std::optional<Eigen::Vector3d> previous_landing;
   double next_plan_time = 0.0;
   std::optional<ClosedLoopView> last_view;  // the last tracked estimate (for on_finished)
   std::unordered_set<MapPointId> points_in_map;  // lookup only
+  PlanningCycle cycle{s, observer, **planner, *simulator, *map};
   while (!simulator->Done()) {
     if (s.max_time > 0.0 && simulator->time() > s.max_time) break;
     StatusOr<sim::SimulatedFrame> frame = simulator->NextFrame();
@@ -186,41 +237,11 @@ StatusOr<LoopResult> RunLoop(const Settings& s, const ClosedLoopObserver& observ
     const Frame& f = frame->observation.frame;
     const Eigen::Isometry3d T_wb_est =
         track->pose * base_from_camera(f.gimbal_yaw, f.gimbal_pitch).inverse();
-    if (observer.on_finished) {
-      last_view = ClosedLoopView{};
-      last_view->time = f.time;
-      last_view->distance = frame->base.arc_length;
-      last_view->camera_pose = track->pose;
-      last_view->base_pose = T_wb_est;
-    }
+    if (observer.on_finished) last_view = TrackedView(*frame, *track, T_wb_est);
     const double t = f.time;
     if (t + kPlanTimeSlack < next_plan_time) continue;
     next_plan_time = t + s.planning_period;
-
-    const PlanningInput input =
-        MakePlanningInput(*simulator, &*map, t, s.planning_period, T_wb_est, previous_landing);
-    const PlanResult plan = (*planner)->Plan(input);
-    if (plan.status == PlanStatus::kFailed) {
-      return Status::NumericalFailure("planner " + s.planner + " failed at t = " +
-                                      std::to_string(t) + ": " + plan.message);
-    }
-    RecordPlan(plan, t, &out);
-    previous_landing = plan.landing_point;
-    if (observer.on_planning_cycle) {
-      ClosedLoopView view;
-      view.time = t;
-      view.distance = frame->base.arc_length;
-      view.base_pose = T_wb_est;
-      view.camera_pose = track->pose;
-      view.map = &*map;
-      view.landing_point = plan.landing_point;
-      VANTAGE_RETURN_IF_ERROR(observer.on_planning_cycle(view));
-    }
-    const auto [yaw_command, pitch_command] =
-        GimbalCommand(s, plan, track->pose.translation(), f.gimbal_yaw);
-    simulator->CommandGimbal(yaw_command, pitch_command);
-    out.gimbal_log.push_back(
-        {t, frame->base.arc_length, yaw_command, frame->gimbal.yaw, frame->gimbal.pitch});
+    VANTAGE_RETURN_IF_ERROR(PlanAndCommandGimbal(cycle, *frame, *track, T_wb_est, &out));
   }
   if (slam) CollectTrajectories(*slam, *map, &out);
   if (observer.on_finished && last_view) {
