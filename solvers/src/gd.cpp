@@ -26,6 +26,33 @@ std::string Sci(double v) {
   return buf;
 }
 
+// How the line search of one iteration ended.
+enum class StepOutcome { kAccepted, kNotEvaluable, kNoDecrease };
+
+// The line search of one iteration from xk (value f, gradient grad): the projected step
+// x⁺ = clamp(xk − α∇f) into trial (value f_trial, gradient trial_grad); with Armijo, α shrinks
+// by backtrack_factor until the sufficient decrease holds (at most max_backtracks times).
+StepOutcome SearchStep(const GradientDescentSolver::Options& o,
+                       internal::TrackedObjective& objective, std::span<const double> xk,
+                       double f, const std::vector<double>& grad, const std::vector<double>& lo,
+                       const std::vector<double>& hi, double* alpha, std::vector<double>* trial,
+                       double* f_trial, std::vector<double>* trial_grad) {
+  const bool armijo = o.line_search == GradientDescentSolver::LineSearch::kArmijo;
+  const size_t n = xk.size();
+  for (int b = 0; b <= (armijo ? o.max_backtracks : 0); ++b) {
+    double decrease = 0.0;  // ∇fᵀ(x − x⁺) ≥ 0: the linear model's decrease
+    for (size_t i = 0; i < n; ++i) {
+      (*trial)[i] = std::clamp(xk[i] - *alpha * grad[i], lo[i], hi[i]);
+      decrease += grad[i] * (xk[i] - (*trial)[i]);
+    }
+    const bool evaluable = objective.Evaluate(*trial, f_trial, *trial_grad);
+    if (!armijo) return evaluable ? StepOutcome::kAccepted : StepOutcome::kNotEvaluable;
+    if (evaluable && *f_trial <= f - o.armijo_c * decrease) return StepOutcome::kAccepted;
+    *alpha *= o.backtrack_factor;
+  }
+  return StepOutcome::kNoDecrease;
+}
+
 }  // namespace
 
 bool GradientDescentSolver::Options::IsValid(std::string* error) const {
@@ -115,31 +142,15 @@ SolverSummary GradientDescentSolver::DoSolve(const CostGraph& graph, std::span<d
             return out;
           }
           double f_trial = 0.0;
-          bool accepted = false;
-          for (int b = 0; b <= (armijo ? o.max_backtracks : 0); ++b) {
-            double decrease = 0.0;  // ∇fᵀ(x − x⁺) ≥ 0: the linear model's decrease
-            for (size_t i = 0; i < n; ++i) {
-              trial[i] = std::clamp(xk[i] - alpha * grad[i], lo[i], hi[i]);
-              decrease += grad[i] * (xk[i] - trial[i]);
-            }
-            const bool evaluable = objective.Evaluate(trial, &f_trial, trial_grad);
-            if (!armijo) {
-              if (!evaluable) {
-                out.termination = TerminationType::kNumericalFailure;
-                out.message = "the objective cannot be evaluated at iteration " +
-                              std::to_string(k + 1) + " (step too large?)";
-                return out;
-              }
-              accepted = true;
-              break;
-            }
-            if (evaluable && f_trial <= f - o.armijo_c * decrease) {
-              accepted = true;
-              break;
-            }
-            alpha *= o.backtrack_factor;
+          const StepOutcome step =
+              SearchStep(o, objective, xk, f, grad, lo, hi, &alpha, &trial, &f_trial, &trial_grad);
+          if (step == StepOutcome::kNotEvaluable) {
+            out.termination = TerminationType::kNumericalFailure;
+            out.message = "the objective cannot be evaluated at iteration " +
+                          std::to_string(k + 1) + " (step too large?)";
+            return out;
           }
-          if (!accepted) {
+          if (step == StepOutcome::kNoDecrease) {
             out.termination = TerminationType::kNoProgress;
             out.message = "armijo: no decrease within " + std::to_string(o.max_backtracks) +
                           " backtracks at iteration " + std::to_string(k + 1) +
