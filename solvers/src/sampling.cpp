@@ -26,6 +26,51 @@ double Score(internal::TrackedObjective& objective, const CostGraph& graph,
   return f;
 }
 
+// The random phase: `samples` points uniform in the box [box_lo, box_hi]; the best
+// of them replaces `best` (score `best_score`) if better.
+void RandomPhase(internal::TrackedObjective& objective, const CostGraph& graph, int samples,
+                 const std::vector<double>& box_lo, const std::vector<double>& box_hi,
+                 std::mt19937_64& rng, std::vector<double>* best, double* best_score) {
+  std::vector<double> sample(box_lo.size());
+  for (int s = 0; s < samples; ++s) {
+    for (size_t i = 0; i < sample.size(); ++i) {
+      sample[i] = std::uniform_real_distribution<double>(box_lo[i], box_hi[i])(rng);
+    }
+    const double v = Score(objective, graph, sample);
+    if (v < *best_score) {
+      *best_score = v;
+      *best = sample;
+    }
+  }
+}
+
+// Whether every coordinate's spread sigma is within `tolerance` of its half box width.
+bool SpreadCollapsed(const std::vector<double>& sigma, const std::vector<double>& box_lo,
+                     const std::vector<double>& box_hi, double tolerance) {
+  for (size_t i = 0; i < sigma.size(); ++i) {
+    const double half = 0.5 * (box_hi[i] - box_lo[i]);
+    if (sigma[i] > tolerance * half) return false;
+  }
+  return true;
+}
+
+// The CEM update: per coordinate, the elites' mean and standard deviation, blended into mean
+// and sigma with weight `smoothing`.
+void UpdateFromElites(const std::vector<const std::vector<double>*>& elites, double smoothing,
+                      std::vector<double>* mean, std::vector<double>* sigma) {
+  const double count = static_cast<double>(elites.size());
+  for (size_t i = 0; i < mean->size(); ++i) {
+    double m = 0.0;
+    for (const auto* e : elites) m += (*e)[i];
+    m /= count;
+    double var = 0.0;
+    for (const auto* e : elites) var += ((*e)[i] - m) * ((*e)[i] - m);
+    const double sd = std::sqrt(var / count);
+    (*mean)[i] = smoothing * m + (1.0 - smoothing) * (*mean)[i];
+    (*sigma)[i] = smoothing * sd + (1.0 - smoothing) * (*sigma)[i];
+  }
+}
+
 }  // namespace
 
 bool SamplingSolver::Options::IsValid(std::string* error) const {
@@ -109,17 +154,7 @@ SolverSummary SamplingSolver::DoSolve(const CostGraph& graph, std::span<double> 
 
         std::vector<double> best(xk.begin(), xk.end());
         double best_score = Score(objective, graph, best);
-        std::vector<double> sample(n);
-        for (int s = 0; s < o.random_samples; ++s) {
-          for (size_t i = 0; i < n; ++i) {
-            sample[i] = std::uniform_real_distribution<double>(box_lo[i], box_hi[i])(rng);
-          }
-          const double v = Score(objective, graph, sample);
-          if (v < best_score) {
-            best_score = v;
-            best = sample;
-          }
-        }
+        RandomPhase(objective, graph, o.random_samples, box_lo, box_hi, rng, &best, &best_score);
 
         std::vector<double> mean = best, sigma(n);
         for (size_t i = 0; i < n; ++i) {
@@ -134,12 +169,7 @@ SolverSummary SamplingSolver::DoSolve(const CostGraph& graph, std::span<double> 
         out.termination = TerminationType::kMaxIterations;
         out.message = "cem_iterations reached";
         for (int it = 0; it < o.cem_iterations; ++it) {
-          bool collapsed = true;
-          for (size_t i = 0; i < n; ++i) {
-            const double half = 0.5 * (box_hi[i] - box_lo[i]);
-            if (sigma[i] > o.sigma_tolerance * half) collapsed = false;
-          }
-          if (collapsed) {
+          if (SpreadCollapsed(sigma, box_lo, box_hi, o.sigma_tolerance)) {
             out.termination = TerminationType::kConverged;
             out.message = "sampling distribution collapsed below sigma_tolerance";
             break;
@@ -167,17 +197,7 @@ SolverSummary SamplingSolver::DoSolve(const CostGraph& graph, std::span<double> 
             const size_t p = static_cast<size_t>(order[static_cast<size_t>(e)]);
             if (scores[p] < kRejected) elites.push_back(&population[p]);
           }
-          const double count = static_cast<double>(elites.size());
-          for (size_t i = 0; i < n; ++i) {
-            double m = 0.0;
-            for (const auto* e : elites) m += (*e)[i];
-            m /= count;
-            double var = 0.0;
-            for (const auto* e : elites) var += ((*e)[i] - m) * ((*e)[i] - m);
-            const double sd = std::sqrt(var / count);
-            mean[i] = o.smoothing * m + (1.0 - o.smoothing) * mean[i];
-            sigma[i] = o.smoothing * sd + (1.0 - o.smoothing) * sigma[i];
-          }
+          UpdateFromElites(elites, o.smoothing, &mean, &sigma);
           out.iterations = it + 1;
         }
         std::copy(best.begin(), best.end(), xk.begin());
