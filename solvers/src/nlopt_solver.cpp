@@ -114,6 +114,27 @@ bool ApplyStopping(nlopt_opt opt, const NloptSolver::Options& o) {
           nlopt_set_vector_storage(opt, static_cast<unsigned>(o.vector_storage)) == NLOPT_SUCCESS);
 }
 
+// The termination type of an NLopt result.
+TerminationType TerminationOf(nlopt_result result) {
+  switch (result) {
+    case NLOPT_SUCCESS:
+    case NLOPT_STOPVAL_REACHED:
+    case NLOPT_FTOL_REACHED:
+    case NLOPT_XTOL_REACHED:
+      return TerminationType::kConverged;
+    case NLOPT_MAXEVAL_REACHED:
+    case NLOPT_MAXTIME_REACHED:
+      return TerminationType::kMaxIterations;
+    case NLOPT_INVALID_ARGS:
+      return TerminationType::kInvalidProblem;
+    case NLOPT_OUT_OF_MEMORY:
+    case NLOPT_FORCED_STOP:
+      return TerminationType::kNumericalFailure;
+    default:  // NLOPT_FAILURE, NLOPT_ROUNDOFF_LIMITED: stalled, x is the best NLopt had
+      return TerminationType::kNoProgress;
+  }
+}
+
 }  // namespace
 
 bool NloptSolver::Options::IsValid(std::string* error) const {
@@ -300,28 +321,7 @@ SolverSummary NloptSolver::DoSolve(const CostGraph& graph, std::span<double> x) 
           out.message += ": " + context.failure;
           return out;
         }
-        switch (result) {
-          case NLOPT_SUCCESS:
-          case NLOPT_STOPVAL_REACHED:
-          case NLOPT_FTOL_REACHED:
-          case NLOPT_XTOL_REACHED:
-            out.termination = TerminationType::kConverged;
-            break;
-          case NLOPT_MAXEVAL_REACHED:
-          case NLOPT_MAXTIME_REACHED:
-            out.termination = TerminationType::kMaxIterations;
-            break;
-          case NLOPT_INVALID_ARGS:
-            out.termination = TerminationType::kInvalidProblem;
-            break;
-          case NLOPT_OUT_OF_MEMORY:
-          case NLOPT_FORCED_STOP:
-            out.termination = TerminationType::kNumericalFailure;
-            break;
-          default:  // NLOPT_FAILURE, NLOPT_ROUNDOFF_LIMITED: stalled, x is the best NLopt had
-            out.termination = TerminationType::kNoProgress;
-            break;
-        }
+        out.termination = TerminationOf(result);
         if (const char* err = nlopt_get_errmsg(opt.get()); err != nullptr) {
           out.message += std::string(": ") + err;
         }
