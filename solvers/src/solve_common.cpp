@@ -5,6 +5,8 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <optional>
+#include <string>
 
 namespace vantage::internal {
 namespace {
@@ -24,6 +26,65 @@ bool Better(const Candidate& a, const Candidate& b) {
   if (!b.evaluable) return true;
   if (a.feasible != b.feasible) return a.feasible;
   return a.value < b.value;
+}
+
+// Why x cannot be solved on the graph (empty if it can).
+std::string ProblemShapeError(const CostGraph& graph, std::span<const double> x) {
+  if (x.size() != static_cast<size_t>(graph.num_parameters())) {
+    return "x has " + std::to_string(x.size()) + " entries, the graph has " +
+           std::to_string(graph.num_parameters()) + " parameters";
+  }
+  if (graph.num_parameters() == 0) return "the graph has no parameters";
+  return "";
+}
+
+// Runs the algorithm on work; an exception it throws is a numerical failure.
+SolveOutcome RunGuarded(const SolveAlgorithm& algorithm, TrackedObjective& objective,
+                        std::vector<double>& work) {
+  SolveOutcome outcome;
+  try {
+    outcome = algorithm(objective, work);
+  } catch (const std::exception& e) {
+    outcome.termination = TerminationType::kNumericalFailure;
+    outcome.message = std::string("exception: ") + e.what();
+  } catch (...) {
+    outcome.termination = TerminationType::kNumericalFailure;
+    outcome.message = "unknown exception";
+  }
+  return outcome;
+}
+
+// The solver's final point as a candidate (evaluated uncounted; a throwing term: not evaluable).
+Candidate FinalCandidate(const CostGraph& graph, const std::vector<double>& work) {
+  Candidate final_point{&work};
+  try {
+    final_point.evaluable = graph.Evaluate(work, &final_point.value);
+    final_point.feasible = final_point.evaluable && graph.IsFeasible(work, kFeasibilityTolerance);
+  } catch (...) {
+    final_point.evaluable = false;
+  }
+  return final_point;
+}
+
+// ‖P_box(x − ∇f) − x‖_∞ at x by one uncounted evaluation (not a solver's own step); empty if
+// the gradient cannot be evaluated there.
+std::optional<double> ProjectedGradientNorm(const CostGraph& graph, std::span<const double> x) {
+  std::vector<double> g(x.size());
+  double unused = 0.0;
+  bool ok = false;
+  try {
+    ok = graph.Evaluate(x, &unused, g);
+  } catch (...) {
+    ok = false;
+  }
+  if (!ok) return std::nullopt;
+  const std::vector<double>& lo = graph.lower_bounds();
+  const std::vector<double>& hi = graph.upper_bounds();
+  double pg = 0.0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    pg = std::max(pg, std::abs(std::clamp(x[i] - g[i], lo[i], hi[i]) - x[i]));
+  }
+  return pg;
 }
 
 }  // namespace
@@ -68,15 +129,8 @@ SolverSummary RunSolve(std::string_view solver_name, const CostGraph& graph, std
   };
   SolverSummary s;
   s.solver = std::string(solver_name);
-  if (x.size() != static_cast<size_t>(graph.num_parameters())) {
-    s = InvalidProblemSummary(solver_name, graph, x,
-                      "x has " + std::to_string(x.size()) + " entries, the graph has " +
-                          std::to_string(graph.num_parameters()) + " parameters");
-    s.wall_time_seconds = elapsed();
-    return s;
-  }
-  if (graph.num_parameters() == 0) {
-    s = InvalidProblemSummary(solver_name, graph, x, "the graph has no parameters");
+  if (const std::string error = ProblemShapeError(graph, x); !error.empty()) {
+    s = InvalidProblemSummary(solver_name, graph, x, error);
     s.wall_time_seconds = elapsed();
     return s;
   }
@@ -98,26 +152,11 @@ SolverSummary RunSolve(std::string_view solver_name, const CostGraph& graph, std
   const bool start_feasible = graph.IsFeasible(start, kFeasibilityTolerance);
 
   std::vector<double> work = start;
-  SolveOutcome outcome;
-  try {
-    outcome = algorithm(objective, work);
-  } catch (const std::exception& e) {
-    outcome.termination = TerminationType::kNumericalFailure;
-    outcome.message = std::string("exception: ") + e.what();
-  } catch (...) {
-    outcome.termination = TerminationType::kNumericalFailure;
-    outcome.message = "unknown exception";
-  }
+  SolveOutcome outcome = RunGuarded(algorithm, objective, work);
 
   // Choose the returned point among the solver's final point, the best seen and the start.
   graph.ProjectOntoBounds(work);
-  Candidate final_point{&work};
-  try {
-    final_point.evaluable = graph.Evaluate(work, &final_point.value);
-    final_point.feasible = final_point.evaluable && graph.IsFeasible(work, kFeasibilityTolerance);
-  } catch (...) {
-    final_point.evaluable = false;
-  }
+  const Candidate final_point = FinalCandidate(graph, work);
   Candidate best_seen;
   if (objective.has_best()) {
     best_seen = {&objective.best_x(), objective.best_value(), true, true};
@@ -144,26 +183,8 @@ SolverSummary RunSolve(std::string_view solver_name, const CostGraph& graph, std
   s.iterations = outcome.iterations;
   s.evaluations = objective.evaluations() + outcome.extra_evaluations;
   s.final_objective = chosen.value;
-  // Stationarity at the returned point, by one uncounted evaluation (not a solver's own step).
-  {
-    std::vector<double> g(x.size());
-    double unused = 0.0;
-    bool ok = false;
-    try {
-      ok = graph.Evaluate(*chosen.x, &unused, g);
-    } catch (...) {
-      ok = false;
-    }
-    if (ok) {
-      const std::vector<double>& lo = graph.lower_bounds();
-      const std::vector<double>& hi = graph.upper_bounds();
-      double pg = 0.0;
-      for (size_t i = 0; i < x.size(); ++i) {
-        pg = std::max(pg, std::abs(std::clamp(x[i] - g[i], lo[i], hi[i]) - x[i]));
-      }
-      s.final_gradient_norm = pg;
-    }
-  }
+  // Stationarity at the returned point.
+  if (const std::optional<double> pg = ProjectedGradientNorm(graph, x)) s.final_gradient_norm = *pg;
   s.wall_time_seconds = elapsed();
   return s;
 }
