@@ -286,18 +286,13 @@ std::vector<Eigen::Vector3d> HorizonProblem::Points(std::span<const double> x) c
   return points;
 }
 
-StatusOr<HorizonProblem> BuildHorizonProblem(
-    const std::vector<std::shared_ptr<const StepGainModel>>& steps,
-    const std::vector<HorizonStart>& starts, const std::optional<Eigen::Vector3d>& previous_point,
-    const HorizonOptions& options, const GimbalOptions& gimbal) {
-  std::string error;
-  if (!options.IsValid(&error)) return Status::InvalidArgument(error);
-  if (steps.empty()) return Status::InvalidArgument("horizon problem: no steps");
-  if (steps.size() != starts.size()) {
-    return Status::InvalidArgument("horizon problem: " + std::to_string(steps.size()) +
-                                   " steps but " + std::to_string(starts.size()) + " starts");
-  }
-  HorizonProblem problem;
+namespace {
+
+// The steps' variables (one parameter block each, bounded to the step's angle range) and
+// their information terms.
+Status AddStepVariables(const std::vector<std::shared_ptr<const StepGainModel>>& steps,
+                        const std::vector<HorizonStart>& starts, const HorizonOptions& options,
+                        HorizonProblem* problem) {
   const bool with_radius = options.variables == HorizonVariables::kAngleAndRadius;
   for (size_t t = 0; t < steps.size(); ++t) {
     const StepGainModel* s = steps[t].get();
@@ -315,79 +310,118 @@ StatusOr<HorizonProblem> BuildHorizonProblem(
     v.circle = with_radius ? -1 : start.circle;
     v.radius = s->radii[static_cast<size_t>(start.circle)];
     const int block =
-        problem.graph.AddParameterBlock(v.BlockSize(), "x[t=" + std::to_string(t + 1) + "]");
-    VANTAGE_RETURN_IF_ERROR(problem.graph.SetBounds(block, 0, s->min_angle, s->max_angle));
-    problem.initial_x.push_back(std::clamp(start.theta, s->min_angle, s->max_angle));
+        problem->graph.AddParameterBlock(v.BlockSize(), "x[t=" + std::to_string(t + 1) + "]");
+    VANTAGE_RETURN_IF_ERROR(problem->graph.SetBounds(block, 0, s->min_angle, s->max_angle));
+    problem->initial_x.push_back(std::clamp(start.theta, s->min_angle, s->max_angle));
     if (with_radius) {
-      VANTAGE_RETURN_IF_ERROR(problem.graph.SetBounds(block, 1, s->radii.front(), s->radii.back()));
-      problem.initial_x.push_back(v.radius);
+      VANTAGE_RETURN_IF_ERROR(
+          problem->graph.SetBounds(block, 1, s->radii.front(), s->radii.back()));
+      problem->initial_x.push_back(v.radius);
     }
-    problem.variables.push_back(v);
-    auto info = problem.graph.AddCostTerm(
-        std::make_unique<InfoTerm>(v, InfoWeight(options, *s), "info[t=" + std::to_string(t + 1) + "]"),
+    problem->variables.push_back(v);
+    auto info = problem->graph.AddCostTerm(
+        std::make_unique<InfoTerm>(v, InfoWeight(options, *s),
+                                   "info[t=" + std::to_string(t + 1) + "]"),
         {block});
     if (!info.ok()) return info.status();
   }
-  const int L = static_cast<int>(steps.size());
+  return Status::Ok();
+}
+
+// The smoothness terms over consecutive landing points (the first with the previous plan's).
+Status AddSmoothnessTerms(const std::optional<Eigen::Vector3d>& previous_point,
+                          const HorizonOptions& options, HorizonProblem* problem) {
+  const int L = static_cast<int>(problem->variables.size());
+  auto tag = [](int a, int b, int c) {
+    return "smooth[" + std::to_string(a) + "," + std::to_string(b) + "," + std::to_string(c) +
+           "]";
+  };
+  if (previous_point && L >= 2) {
+    auto term = std::make_unique<SmoothnessTerm>(
+        previous_point, std::vector<HorizonVariable>{problem->variables[0], problem->variables[1]},
+        SmoothWeight(options), tag(0, 1, 2));
+    auto id = problem->graph.AddCostTerm(std::move(term), {0, 1});
+    if (!id.ok()) return id.status();
+  }
+  for (int t = 0; t + 2 < L; ++t) {
+    auto term = std::make_unique<SmoothnessTerm>(
+        std::nullopt,
+        std::vector<HorizonVariable>{problem->variables[static_cast<size_t>(t)],
+                                     problem->variables[static_cast<size_t>(t + 1)],
+                                     problem->variables[static_cast<size_t>(t + 2)]},
+        SmoothWeight(options), tag(t + 1, t + 2, t + 3));
+    auto id = problem->graph.AddCostTerm(std::move(term), {t, t + 1, t + 2});
+    if (!id.ok()) return id.status();
+  }
+  return Status::Ok();
+}
+
+// The gimbal's joint limits at every step.
+Status AddGimbalLimits(const GimbalOptions& gimbal, HorizonProblem* problem) {
+  const int L = static_cast<int>(problem->variables.size());
+  using A = GimbalLimitConstraint::Angle;
+  for (int t = 0; t < L; ++t) {
+    const HorizonVariable& v = problem->variables[static_cast<size_t>(t)];
+    const std::string ts = std::to_string(t + 1);
+    const struct {
+      A angle;
+      double limit, sign;
+      const char* name;
+    } limits[] = {{A::kYaw, gimbal.max_yaw, 1.0, "yaw<=max"},
+                  {A::kYaw, gimbal.min_yaw, -1.0, "yaw>=min"},
+                  {A::kPitch, gimbal.max_pitch, 1.0, "pitch<=max"},
+                  {A::kPitch, gimbal.min_pitch, -1.0, "pitch>=min"}};
+    for (const auto& l : limits) {
+      auto id = problem->graph.AddConstraint(
+          std::make_unique<GimbalLimitConstraint>(v, gimbal.mount_offset, l.angle, l.limit,
+                                                  l.sign, std::string(l.name) + "[t=" + ts + "]"),
+          {t});
+      if (!id.ok()) return id.status();
+    }
+  }
+  return Status::Ok();
+}
+
+// The bound on the angle change between consecutive steps, both signs.
+Status AddAngleChangeLimits(const HorizonOptions& options, HorizonProblem* problem) {
+  const int L = static_cast<int>(problem->variables.size());
+  for (int t = 0; t + 1 < L; ++t) {
+    const int sa = problem->variables[static_cast<size_t>(t)].BlockSize();
+    const int sb = problem->variables[static_cast<size_t>(t + 1)].BlockSize();
+    for (double sign : {1.0, -1.0}) {
+      auto id = problem->graph.AddConstraint(
+          std::make_unique<AngleChangeConstraint>(
+              sa, sb, options.max_angle_change, sign,
+              std::string(sign > 0 ? "dtheta<=max" : "dtheta>=-max") + "[" +
+                  std::to_string(t + 1) + "," + std::to_string(t + 2) + "]"),
+          {t, t + 1});
+      if (!id.ok()) return id.status();
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<HorizonProblem> BuildHorizonProblem(
+    const std::vector<std::shared_ptr<const StepGainModel>>& steps,
+    const std::vector<HorizonStart>& starts, const std::optional<Eigen::Vector3d>& previous_point,
+    const HorizonOptions& options, const GimbalOptions& gimbal) {
+  std::string error;
+  if (!options.IsValid(&error)) return Status::InvalidArgument(error);
+  if (steps.empty()) return Status::InvalidArgument("horizon problem: no steps");
+  if (steps.size() != starts.size()) {
+    return Status::InvalidArgument("horizon problem: " + std::to_string(steps.size()) +
+                                   " steps but " + std::to_string(starts.size()) + " starts");
+  }
+  HorizonProblem problem;
+  VANTAGE_RETURN_IF_ERROR(AddStepVariables(steps, starts, options, &problem));
   if (options.lambda_smo > 0.0) {
-    auto tag = [](int a, int b, int c) {
-      return "smooth[" + std::to_string(a) + "," + std::to_string(b) + "," + std::to_string(c) +
-             "]";
-    };
-    if (previous_point && L >= 2) {
-      auto term = std::make_unique<SmoothnessTerm>(
-          previous_point, std::vector<HorizonVariable>{problem.variables[0], problem.variables[1]},
-          SmoothWeight(options), tag(0, 1, 2));
-      auto id = problem.graph.AddCostTerm(std::move(term), {0, 1});
-      if (!id.ok()) return id.status();
-    }
-    for (int t = 0; t + 2 < L; ++t) {
-      auto term = std::make_unique<SmoothnessTerm>(
-          std::nullopt,
-          std::vector<HorizonVariable>{problem.variables[static_cast<size_t>(t)],
-                                       problem.variables[static_cast<size_t>(t + 1)],
-                                       problem.variables[static_cast<size_t>(t + 2)]},
-          SmoothWeight(options), tag(t + 1, t + 2, t + 3));
-      auto id = problem.graph.AddCostTerm(std::move(term), {t, t + 1, t + 2});
-      if (!id.ok()) return id.status();
-    }
+    VANTAGE_RETURN_IF_ERROR(AddSmoothnessTerms(previous_point, options, &problem));
   }
-  if (options.constrain_gimbal) {
-    using A = GimbalLimitConstraint::Angle;
-    for (int t = 0; t < L; ++t) {
-      const HorizonVariable& v = problem.variables[static_cast<size_t>(t)];
-      const std::string ts = std::to_string(t + 1);
-      const struct {
-        A angle;
-        double limit, sign;
-        const char* name;
-      } limits[] = {{A::kYaw, gimbal.max_yaw, 1.0, "yaw<=max"},
-                    {A::kYaw, gimbal.min_yaw, -1.0, "yaw>=min"},
-                    {A::kPitch, gimbal.max_pitch, 1.0, "pitch<=max"},
-                    {A::kPitch, gimbal.min_pitch, -1.0, "pitch>=min"}};
-      for (const auto& l : limits) {
-        auto id = problem.graph.AddConstraint(
-            std::make_unique<GimbalLimitConstraint>(v, gimbal.mount_offset, l.angle, l.limit,
-                                                    l.sign, std::string(l.name) + "[t=" + ts + "]"),
-            {t});
-        if (!id.ok()) return id.status();
-      }
-    }
-  }
+  if (options.constrain_gimbal) VANTAGE_RETURN_IF_ERROR(AddGimbalLimits(gimbal, &problem));
   if (std::isfinite(options.max_angle_change)) {
-    for (int t = 0; t + 1 < L; ++t) {
-      const int sa = problem.variables[static_cast<size_t>(t)].BlockSize();
-      const int sb = problem.variables[static_cast<size_t>(t + 1)].BlockSize();
-      for (double sign : {1.0, -1.0}) {
-        auto id = problem.graph.AddConstraint(
-            std::make_unique<AngleChangeConstraint>(
-                sa, sb, options.max_angle_change, sign,
-                std::string(sign > 0 ? "dtheta<=max" : "dtheta>=-max") + "[" +
-                    std::to_string(t + 1) + "," + std::to_string(t + 2) + "]"),
-            {t, t + 1});
-        if (!id.ok()) return id.status();
-      }
-    }
+    VANTAGE_RETURN_IF_ERROR(AddAngleChangeLimits(options, &problem));
   }
   return problem;
 }
