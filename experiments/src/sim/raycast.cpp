@@ -7,6 +7,26 @@
 #include "ray_shapes.h"
 
 namespace vantage::sim {
+namespace {
+
+// Narrows the ray parameters [*t0, *t1] to the part of the ray between the terrain's height
+// bounds; false if the ray never gets there (horizontal above the terrain).
+bool TerrainBand(const HeightField& h, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                 double tolerance, double* t0, double* t1) {
+  if (d.z() < 0.0) {
+    *t0 = std::max(0.0, (h.MaxHeight() - o.z()) / d.z());
+    // Below MinHeight the ray is surely under the ground: the crossing is before that (an
+    // origin already below MinHeight gives t1 = 0, and the march reports a hit at t = 0).
+    *t1 = std::min(*t1, std::max(0.0, (h.MinHeight() - o.z()) / d.z() + tolerance));
+  } else if (d.z() > 0.0) {
+    *t1 = std::min(*t1, (h.MaxHeight() - o.z()) / d.z());
+  } else if (o.z() > h.MaxHeight()) {
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 const char* HitPartName(HitPart p) {
   switch (p) {
@@ -146,18 +166,7 @@ std::optional<RayHit> RayCaster::Cast(const Eigen::Vector3d& o, const Eigen::Vec
   // Terrain: march the part of [0, best_t] between the terrain's height bounds.
   const HeightField& h = world_->terrain();
   double t0 = 0.0, t1 = best_t;
-  bool feasible = true;
-  if (d.z() < 0.0) {
-    t0 = std::max(0.0, (h.MaxHeight() - o.z()) / d.z());
-    // Below MinHeight the ray is surely under the ground: the crossing is before that (an
-    // origin already below MinHeight gives t1 = 0, and the march reports a hit at t = 0).
-    t1 = std::min(t1, std::max(0.0, (h.MinHeight() - o.z()) / d.z() + options_.tolerance));
-  } else if (d.z() > 0.0) {
-    t1 = std::min(t1, (h.MaxHeight() - o.z()) / d.z());
-  } else if (o.z() > h.MaxHeight()) {
-    feasible = false;
-  }
-  if (feasible && t0 <= t1) {
+  if (TerrainBand(h, o, d, options_.tolerance, &t0, &t1) && t0 <= t1) {
     const double t = MarchTerrain(o, d, t0, t1);
     if (t >= 0.0 && t <= best_t) {
       RayHit hit;
