@@ -14,6 +14,7 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <new>
 #include <thread>
@@ -307,20 +308,66 @@ std::vector<RunSpec> SelectShard(const std::vector<RunSpec>& runs, int index, in
   return out;
 }
 
+namespace {
+
+// The runs without a record in out_dir (the others are counted as skipped).
+std::vector<const RunSpec*> RunsWithoutRecord(const std::vector<RunSpec>& runs,
+                                              const std::string& out_dir, SweepProgress* progress) {
+  std::vector<const RunSpec*> todo;
+  for (const RunSpec& s : runs) {
+    if (RunRecordExists(out_dir, s.id)) {
+      ++progress->skipped;
+    } else {
+      todo.push_back(&s);
+    }
+  }
+  return todo;
+}
+
+// Runs spec into *record; an exception it throws is returned as a message (empty: none).
+std::string RunCatching(const RunFunction& run, const RunSpec& spec, RunRecord* record) {
+  try {
+    *record = run(spec);
+  } catch (const std::bad_alloc&) {
+    return "out of memory during the run";
+  } catch (const std::exception& e) {
+    return std::string("exception during the run: ") + e.what();
+  } catch (...) {
+    return "exception of unknown type during the run";
+  }
+  return "";
+}
+
+// Calls task(i) for i in [0, count) on up to `jobs` threads (the caller's among them), each i
+// once, in order of claim; once a task returns false no further task starts.
+void ForEachInPool(int jobs, size_t count, const std::function<bool(size_t)>& task) {
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    while (true) {
+      const size_t i = next.fetch_add(1);
+      if (i >= count) return;
+      if (!task(i)) {
+        next = count;  // stop handing out work
+        return;
+      }
+    }
+  };
+  const int threads = std::min<int>(jobs, static_cast<int>(std::max<size_t>(count, 1)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+}
+
+}  // namespace
+
 StatusOr<SweepProgress> RunSweep(const std::vector<RunSpec>& runs, const RunFunction& run,
                                  const SweepOptions& options) {
   if (options.jobs < 1) return Status::InvalidArgument("--jobs must be >= 1");
   if (options.out_dir.empty()) return Status::InvalidArgument("no output folder given");
   SweepProgress progress;
   progress.total = static_cast<int>(runs.size());
-  std::vector<const RunSpec*> todo;
-  for (const RunSpec& s : runs) {
-    if (RunRecordExists(options.out_dir, s.id)) {
-      ++progress.skipped;
-    } else {
-      todo.push_back(&s);
-    }
-  }
+  const std::vector<const RunSpec*> todo = RunsWithoutRecord(runs, options.out_dir, &progress);
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(options.out_dir) / "runs", ec);
   if (ec) {
@@ -361,17 +408,7 @@ StatusOr<SweepProgress> RunSweep(const std::vector<RunSpec>& runs, const RunFunc
     // result either (out of memory says nothing about the planner): no record is written,
     // so a rerun retries the run, and the sweep stops handing out work and fails.
     RunRecord record;
-    std::string exception;
-    try {
-      record = run(spec);
-    } catch (const std::bad_alloc&) {
-      exception = "out of memory during the run";
-    } catch (const std::exception& e) {
-      exception = std::string("exception during the run: ") + e.what();
-    } catch (...) {
-      exception = "exception of unknown type during the run";
-    }
-    if (!exception.empty()) {
+    if (const std::string exception = RunCatching(run, spec, &record); !exception.empty()) {
       std::lock_guard<std::mutex> lock(mutex);
       fail(Status::Internal("run " + spec.id + ": " + exception +
                             " (no record written; rerun to retry it)"));
@@ -393,22 +430,7 @@ StatusOr<SweepProgress> RunSweep(const std::vector<RunSpec>& runs, const RunFunc
   for (const bool wait : {false, true}) {
     const std::vector<const RunSpec*> pass = wait ? std::move(deferred) : todo;
     deferred.clear();
-    std::atomic<size_t> next{0};
-    auto worker = [&] {
-      while (true) {
-        const size_t i = next.fetch_add(1);
-        if (i >= pass.size()) return;
-        if (!process(*pass[i], wait)) {
-          next = pass.size();  // stop handing out work
-          return;
-        }
-      }
-    };
-    const int threads = std::min<int>(options.jobs, static_cast<int>(std::max<size_t>(pass.size(), 1)));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-    for (std::thread& t : pool) t.join();
+    ForEachInPool(options.jobs, pass.size(), [&](size_t i) { return process(*pass[i], wait); });
     if (!first_error.ok()) return first_error;
   }
   return progress;
