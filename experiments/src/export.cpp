@@ -11,6 +11,25 @@
 namespace vantage {
 namespace fs = std::filesystem;
 
+namespace {
+
+// The information map's layers at the end of the run, seen from the final camera position:
+// one OcTree per layer and the layers' CSV, in run_dir (created).
+Status WriteFinalMaps(const InformationMap& map, const Eigen::Vector3d& final_camera,
+                      const fs::path& run_dir) {
+  std::error_code ec;
+  fs::create_directories(run_dir, ec);
+  if (ec) return Status::IoError(run_dir.string() + ": cannot create folder");
+  for (InformationLayer layer : {InformationLayer::kFisher, InformationLayer::kDistribution,
+                                 InformationLayer::kWeighted}) {
+    const std::string name = std::string("map_") + InformationLayerName(layer) + ".ot";
+    VANTAGE_RETURN_IF_ERROR(WriteLayerOcTree(map, layer, final_camera, (run_dir / name).string()));
+  }
+  return WriteLayersCsv(map, final_camera, (run_dir / "map_layers.csv").string());
+}
+
+}  // namespace
+
 StatusOr<ExportSummary> ExportRun(const Config& config, const ExportOptions& options) {
   if (options.out_dir.empty()) return Status::InvalidArgument("export: no output folder (--out)");
   if (options.frames_every < 0) return Status::InvalidArgument("export: --frames must be >= 0");
@@ -30,16 +49,8 @@ StatusOr<ExportSummary> ExportRun(const Config& config, const ExportOptions& opt
   ExportSummary summary;
   ClosedLoopObserver observer;
   observer.on_finished = [&](const ClosedLoopView& view) -> Status {
-    fs::create_directories(run_dir, ec);
-    if (ec) return Status::IoError(run_dir.string() + ": cannot create folder");
     summary.final_camera = view.camera_pose.translation();
-    for (InformationLayer layer : {InformationLayer::kFisher, InformationLayer::kDistribution,
-                                   InformationLayer::kWeighted}) {
-      const std::string name = std::string("map_") + InformationLayerName(layer) + ".ot";
-      VANTAGE_RETURN_IF_ERROR(
-          WriteLayerOcTree(*view.map, layer, summary.final_camera, (run_dir / name).string()));
-    }
-    return WriteLayersCsv(*view.map, summary.final_camera, (run_dir / "map_layers.csv").string());
+    return WriteFinalMaps(*view.map, summary.final_camera, run_dir);
   };
   std::optional<sim::TumRgbdWriter> tum;
   std::optional<sim::Renderer> renderer;  // camera.model = features: frames rendered for export
