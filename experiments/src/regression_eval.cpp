@@ -149,6 +149,121 @@ StatusOr<RegressionEvalOptions> ReadRegressionEvalOptions(const Config& c) {
   return o;
 }
 
+namespace {
+
+// A circle's dense gains and what its fits share (the gains are normalised by `scale`, 1 over
+// the circle's largest dense information).
+struct CircleFits {
+  const RegressionLocation& location;
+  const RegressionEvalOptions& options;
+  const LocalInformation& local;
+  const SamplingOptions& one;  // the circle's sampling
+  const SampleGrid& dense;
+  double scale;
+  bool record_curves;  // the first informative circle: its dense curves are recorded
+};
+
+// The samples of one interval on a circle and the dense points within their angle range.
+struct IntervalSamples {
+  double interval_deg = 0.0;
+  double half_range = 0.0;  // [rad]
+  SampleGrid samples;
+  std::vector<double> sample_gain;              // normalised
+  std::vector<double> dense_theta, dense_gain;  // dense points within ±half_range, normalised
+  size_t best_dense = 0, best_sample = 0;       // their largest gains' indices
+};
+
+// The fit of one degree to the interval's samples: its row (and, on the first informative
+// circle, the dense curve).
+Status FitDegree(const CircleFits& c, const IntervalSamples& is, int degree,
+                 std::vector<RegressionRow>* rows, std::vector<RegressionCurveRow>* curves) {
+  const RegressionLocation& location = c.location;
+  const SampleGrid& samples = is.samples;
+  const std::vector<double>& sample_gain = is.sample_gain;
+  const std::vector<double>& dense_theta = is.dense_theta;
+  const std::vector<double>& dense_gain = is.dense_gain;
+  const double interval_deg = is.interval_deg;
+  PolynomialFitOptions fit_options;
+  fit_options.degree = degree;
+  fit_options.method = c.options.fit;
+  const auto start = std::chrono::steady_clock::now();
+  StatusOr<PolynomialFitter> fitter = PolynomialFitter::Create(samples.angles, fit_options);
+  if (!fitter.ok()) return fitter.status();
+  StatusOr<Polynomial1d> f = fitter->Fit(sample_gain);
+  const double fit_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+          .count();
+  if (!f.ok()) {
+    return Status(f.status().code(), location.name + ": degree " + std::to_string(degree) +
+                                         " fit: " + f.status().message());
+  }
+  BestPointOptions best_options;
+  best_options.method = BestPointMethod::kExactRoots;
+  const BestPoint best = MaximizeOnInterval(*f, -is.half_range, is.half_range,
+                                            samples.angles[is.best_sample], best_options);
+  RegressionRow row;
+  row.location = location.name;
+  row.distance_m = location.distance;
+  row.circle_radius = c.one.min_radius;
+  row.degree = degree;
+  row.interval_deg = interval_deg;
+  row.theta_best = dense_theta[is.best_dense];
+  row.theta_poly = best.theta;
+  row.theta_err = std::abs(WrapAngle(row.theta_best - row.theta_poly));
+  double sq = 0.0;
+  for (size_t j = 0; j < sample_gain.size(); ++j) {
+    sq += std::pow(f->Value(samples.angles[j]) - sample_gain[j], 2);
+  }
+  row.gain_rmse_samples = std::sqrt(sq / static_cast<double>(sample_gain.size()));
+  sq = 0.0;
+  double max_err = 0.0;
+  for (size_t j = 0; j < dense_gain.size(); ++j) {
+    const double value = f->Value(dense_theta[j]);
+    const double e = value - dense_gain[j];
+    sq += e * e;
+    max_err = std::max(max_err, std::abs(e));
+    if (curves != nullptr && c.record_curves) {  // the first informative circle
+      curves->push_back(
+          {location.name, degree, interval_deg, dense_theta[j], dense_gain[j], value});
+    }
+  }
+  row.gain_rmse_dense = std::sqrt(sq / static_cast<double>(dense_gain.size()));
+  row.gain_max_err_dense = max_err;
+  row.fit_time_us = fit_us;
+  if (rows != nullptr) rows->push_back(row);
+  return Status::Ok();
+}
+
+// The fits of every degree to the samples at interval_deg on the circle.
+Status FitInterval(const CircleFits& c, double interval_deg, std::vector<RegressionRow>* rows,
+                   std::vector<RegressionCurveRow>* curves) {
+  const RegressionEvalOptions& options = c.options;
+  IntervalSamples is;
+  is.interval_deg = interval_deg;
+  const SamplingOptions sample_sampling =
+      CirclesWithStep(c.one, interval_deg * kDegToRad, options.theta_range);
+  is.samples = EvaluateSampleGrid(c.local, c.location.camera, c.location.motion_yaw,
+                                  c.location.ground_height, sample_sampling, options.gain);
+  is.half_range = sample_sampling.max_angle();
+  for (int j = 0; j < c.dense.points_per_circle; ++j) {
+    const double theta = c.dense.angles[static_cast<size_t>(j)];
+    if (std::abs(theta) > is.half_range + kCountSlack) continue;
+    is.dense_theta.push_back(theta);
+    is.dense_gain.push_back(c.scale * c.dense.gains[static_cast<size_t>(j)]);
+  }
+  for (double g : is.samples.gains) is.sample_gain.push_back(c.scale * g);
+  is.best_dense = static_cast<size_t>(
+      std::max_element(is.dense_gain.begin(), is.dense_gain.end()) - is.dense_gain.begin());
+  is.best_sample = static_cast<size_t>(
+      std::max_element(is.sample_gain.begin(), is.sample_gain.end()) - is.sample_gain.begin());
+  for (int degree : options.degrees) {
+    VANTAGE_RETURN_IF_ERROR(FitDegree(c, is, degree, rows, curves));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Status EvaluateRegressionAt(const InformationMap& map, const RegressionLocation& location,
                             const RegressionEvalOptions& options, std::vector<RegressionRow>* rows,
                             std::vector<RegressionCurveRow>* curves,
@@ -184,87 +299,19 @@ Status EvaluateRegressionAt(const InformationMap& map, const RegressionLocation&
     // Normalise by the largest dense information sum on this circle.
     const double max_info = dense.MaxInformation();
     if (!(max_info > 0.0)) {
-      const std::string why = location.name + ": no information on the circle of radius " +
-                              FormatDouble(one.min_radius) + " m (empty map there)";
-      if (circles.size() == 1) return Status::FailedPrecondition(why);
-      if (first_empty.empty()) first_empty = why;
+      const std::string empty = location.name + ": no information on the circle of radius " +
+                                FormatDouble(one.min_radius) + " m (empty map there)";
+      if (circles.size() == 1) return Status::FailedPrecondition(empty);
+      if (first_empty.empty()) first_empty = empty;
       if (skipped != nullptr) {
         skipped->push_back(location.name + ": r = " + FormatDouble(one.min_radius) + " m");
       }
       continue;
     }
     ++informative;
-    const double scale = 1.0 / max_info;
+    const CircleFits fits{location, options, local, one, dense, 1.0 / max_info, informative == 1};
     for (double interval_deg : options.intervals_deg) {
-      const SamplingOptions sample_sampling =
-          CirclesWithStep(one, interval_deg * kDegToRad, options.theta_range);
-      const SampleGrid samples =
-          EvaluateSampleGrid(local, location.camera, location.motion_yaw, location.ground_height,
-                             sample_sampling, options.gain);
-      const double half_range = sample_sampling.max_angle();
-      std::vector<double> dense_theta, dense_gain;  // dense points within ±half_range
-      for (int j = 0; j < dense.points_per_circle; ++j) {
-        const double theta = dense.angles[static_cast<size_t>(j)];
-        if (std::abs(theta) > half_range + kCountSlack) continue;
-        dense_theta.push_back(theta);
-        dense_gain.push_back(scale * dense.gains[static_cast<size_t>(j)]);
-      }
-      std::vector<double> sample_gain;
-      for (double g : samples.gains) sample_gain.push_back(scale * g);
-      const size_t best_dense = static_cast<size_t>(
-          std::max_element(dense_gain.begin(), dense_gain.end()) - dense_gain.begin());
-      const size_t best_sample = static_cast<size_t>(
-          std::max_element(sample_gain.begin(), sample_gain.end()) - sample_gain.begin());
-      for (int degree : options.degrees) {
-        PolynomialFitOptions fit_options;
-        fit_options.degree = degree;
-        fit_options.method = options.fit;
-        const auto start = std::chrono::steady_clock::now();
-        StatusOr<PolynomialFitter> fitter = PolynomialFitter::Create(samples.angles, fit_options);
-        if (!fitter.ok()) return fitter.status();
-        StatusOr<Polynomial1d> f = fitter->Fit(sample_gain);
-        const double fit_us =
-            std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
-                .count();
-        if (!f.ok()) {
-          return Status(f.status().code(), location.name + ": degree " + std::to_string(degree) +
-                                               " fit: " + f.status().message());
-        }
-        BestPointOptions best_options;
-        best_options.method = BestPointMethod::kExactRoots;
-        const BestPoint best = MaximizeOnInterval(*f, -half_range, half_range,
-                                                  samples.angles[best_sample], best_options);
-        RegressionRow row;
-        row.location = location.name;
-        row.distance_m = location.distance;
-        row.circle_radius = one.min_radius;
-        row.degree = degree;
-        row.interval_deg = interval_deg;
-        row.theta_best = dense_theta[best_dense];
-        row.theta_poly = best.theta;
-        row.theta_err = std::abs(WrapAngle(row.theta_best - row.theta_poly));
-        double sq = 0.0;
-        for (size_t j = 0; j < sample_gain.size(); ++j) {
-          sq += std::pow(f->Value(samples.angles[j]) - sample_gain[j], 2);
-        }
-        row.gain_rmse_samples = std::sqrt(sq / static_cast<double>(sample_gain.size()));
-        sq = 0.0;
-        double max_err = 0.0;
-        for (size_t j = 0; j < dense_gain.size(); ++j) {
-          const double value = f->Value(dense_theta[j]);
-          const double e = value - dense_gain[j];
-          sq += e * e;
-          max_err = std::max(max_err, std::abs(e));
-          if (curves != nullptr && informative == 1) {  // the first informative circle
-            curves->push_back(
-                {location.name, degree, interval_deg, dense_theta[j], dense_gain[j], value});
-          }
-        }
-        row.gain_rmse_dense = std::sqrt(sq / static_cast<double>(dense_gain.size()));
-        row.gain_max_err_dense = max_err;
-        row.fit_time_us = fit_us;
-        if (rows != nullptr) rows->push_back(row);
-      }
+      VANTAGE_RETURN_IF_ERROR(FitInterval(fits, interval_deg, rows, curves));
     }
   }
   if (informative == 0) {
