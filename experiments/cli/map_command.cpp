@@ -129,6 +129,18 @@ bool ReadMapStatsOptions(const MapStatsArgs& args, Eigen::Vector3d* camera,
   return true;
 }
 
+// The layers' min, mean and max over the voxels (paper Eq. 5, 8 and 9).
+void PrintLayerSummaries(const Summary& fisher, const Summary& distribution,
+                         const Summary& weighted) {
+  auto print = [](const char* name, const Summary& s) {
+    std::cout << "  " << std::left << std::setw(16) << name << std::right << "min " << s.min
+              << "  mean " << s.mean() << "  max " << s.max << "\n";
+  };
+  print("I^F (Eq. 5)", fisher);
+  print("I^D (Eq. 8)", distribution);
+  print("I (Eq. 9)", weighted);
+}
+
 int RunMapStats(const MapStatsArgs& args) {
   Eigen::Vector3d camera;
   InformationMapOptions map_options;
@@ -194,15 +206,7 @@ int RunMapStats(const MapStatsArgs& args) {
             << Quantile(counts, 0.1) << "  median " << Quantile(counts, 0.5) << "  p90 "
             << Quantile(counts, 0.9) << "  max " << Quantile(counts, 1.0) << "  mean "
             << (counts.empty() ? 0.0 : double(map.num_points()) / double(counts.size())) << "\n";
-  auto print = [](const char* name, const Summary& s) {
-    std::cout << "  " << std::left << std::setw(16) << name << std::right << "min " << s.min
-              << "  mean " << s.mean() << "  max " << s.max << "\n";
-  };
-  if (!counts.empty()) {
-    print("I^F (Eq. 5)", fisher);
-    print("I^D (Eq. 8)", distribution);
-    print("I (Eq. 9)", weighted);
-  }
+  if (!counts.empty()) PrintLayerSummaries(fisher, distribution, weighted);
   std::cout << "  generation      " << generate_s * 1e3 << " ms\n"
             << "  insertion       " << insert_s * 1e3 << " ms wall, " << insert_cpu_s * 1e3
             << " ms CPU ("
