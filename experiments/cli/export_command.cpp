@@ -51,7 +51,7 @@ void RegisterExportCommand(CLI::App& app, ExitCode& exit_code) {
           code == StatusCode::kInvalidArgument || code == StatusCode::kNotFound ? 2 : 1;
       return;
     }
-    std::cout << "run " << RunOutcomeName(s->record.outcome)
+    std::cout << "run " << vantage::Name(s->record.outcome)
               << (s->record.message.empty() ? "" : " (" + s->record.message + ")") << "; ape_rmse "
               << (s->record.metrics.count("ape_rmse")
                       ? std::to_string(s->record.metrics.at("ape_rmse"))

@@ -40,7 +40,7 @@ void RegisterMapEvalCommand(CLI::App& app, ExitCode& exit_code) {
     options.out_dir = args->out;
     options.on_run_finished = [](const SweepProgress& p, const RunRecord& r) {
       std::fprintf(stderr, "[%d/%d] %s: %s%s%s (%.1f s)\n", p.finished + p.skipped, p.total,
-                   r.run_id.c_str(), RunOutcomeName(r.outcome), r.message.empty() ? "" : " — ",
+                   r.run_id.c_str(), std::string(vantage::Name(r.outcome)).c_str(), r.message.empty() ? "" : " — ",
                    r.message.c_str(), r.wall_time_seconds);
     };
     StatusOr<MapEvalResult> result = RunMapEval(*config, options);

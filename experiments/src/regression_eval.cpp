@@ -346,7 +346,7 @@ StatusOr<RegressionEvalResult> RunRegressionEval(const Config& config, std::uint
         config.Where("regression.distances") + ": key 'regression.distances': location E" +
         std::to_string(next + 1) + " at " + FormatDouble(options->distances[next]) +
         " m not reached: the run ended after " + FormatDouble(travelled) + " m (" +
-        RunOutcomeName(record.outcome) + (record.message.empty() ? "" : ": " + record.message) +
+        std::string(vantage::Name(record.outcome)) + (record.message.empty() ? "" : ": " + record.message) +
         ")");
   }
   return result;

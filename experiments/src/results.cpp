@@ -16,18 +16,9 @@
 namespace vantage {
 namespace fs = std::filesystem;
 
-const char* RunOutcomeName(RunOutcome o) {
-  switch (o) {
-    case RunOutcome::kOk: return "ok";
-    case RunOutcome::kTrackingLost: return "tracking_lost";
-    case RunOutcome::kError: return "error";
-  }
-  return "error";
-}
-
 bool ParseRunOutcome(const std::string& s, RunOutcome* out) {
   for (RunOutcome o : {RunOutcome::kOk, RunOutcome::kTrackingLost, RunOutcome::kError}) {
-    if (s == RunOutcomeName(o)) {
+    if (s == vantage::Name(o)) {
       *out = o;
       return true;
     }
@@ -56,7 +47,7 @@ std::string RunRecordToJson(const RunRecord& r) {
   j["run_id"] = r.run_id;
   j["params"] = std::move(params);
   j["seed"] = r.seed;
-  j["outcome"] = RunOutcomeName(r.outcome);
+  j["outcome"] = vantage::Name(r.outcome);
   j["message"] = r.message;
   j["metrics"] = std::move(metrics);
   j["failure"] = {{"time", JsonNumber(r.failure_time)},

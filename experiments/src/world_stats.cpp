@@ -35,22 +35,6 @@ ImageClass ClassOfHit(const std::optional<sim::RayHit>& hit) {
 
 }  // namespace
 
-const char* ImageClassName(ImageClass c) {
-  switch (c) {
-    case ImageClass::kWater:
-      return "water";
-    case ImageClass::kGrass:
-      return "grass";
-    case ImageClass::kTextureless:
-      return "textureless";
-    case ImageClass::kObject:
-      return "object";
-    case ImageClass::kOutOfRange:
-      return "out_of_range";
-  }
-  return "unknown";
-}
-
 double ImageShares::Sum() const {
   double s = 0.0;
   for (double v : share) s += v;
@@ -206,7 +190,7 @@ std::string WorldStatsText(const WorldStats& s) {
   o << "share\tmean\tmin\tmax\n";
   for (int k = 0; k < kNumImageClasses; ++k) {
     const ClassSummary& c = m.classes[k];
-    o << ImageClassName(static_cast<ImageClass>(k)) << "\t" << Fixed(c.mean, 4) << "\t"
+    o << vantage::Name(static_cast<ImageClass>(k)) << "\t" << Fixed(c.mean, 4) << "\t"
       << Fixed(c.min, 4) << "\t" << Fixed(c.max, 4) << "\n";
   }
   o << "frames with water >= " << Fixed(100.0 * m.water_threshold, 0) << " %\t"
@@ -222,7 +206,7 @@ std::string WorldStatsJson(const WorldStats& s) {
   nlohmann::ordered_json shares = nlohmann::ordered_json::object();
   for (int k = 0; k < kNumImageClasses; ++k) {
     const ClassSummary& c = m.classes[k];
-    shares[ImageClassName(static_cast<ImageClass>(k))] = {{"mean", JsonNumber(c.mean)},
+    shares[std::string(vantage::Name(static_cast<ImageClass>(k)))] = {{"mean", JsonNumber(c.mean)},
                                                           {"min", JsonNumber(c.min)},
                                                           {"max", JsonNumber(c.max)}};
   }
@@ -249,7 +233,7 @@ std::string WorldStatsJson(const WorldStats& s) {
 std::string WorldStatsCsv(const WorldStats& s) {
   std::ostringstream o;
   o << "frame,time,arc_length,x,y,z,heading";
-  for (int k = 0; k < kNumImageClasses; ++k) o << "," << ImageClassName(static_cast<ImageClass>(k));
+  for (int k = 0; k < kNumImageClasses; ++k) o << "," << vantage::Name(static_cast<ImageClass>(k));
   o << "\n";
   for (const WorldStatsFrame& f : s.frames) {
     o << f.index << "," << Fixed(f.time, 4) << "," << Fixed(f.arc_length, 4) << ","

@@ -102,8 +102,8 @@ TEST(SimConfig, WrongTypesNameFileLineAndKey) {
   ExpectError(Edit("    type: rough", "    type: bumpy"),
               "test.yaml:4: key 'world.terrain.type': 'bumpy' is not one of: flat, rough");
   ExpectError(Edit("  terrain:", "  background: object\n  terrain:"),
-              "test.yaml:3: key 'world.background': 'object' is not one of: grass, textureless, "
-              "water");
+              "test.yaml:3: key 'world.background' = object: must be a ground class (grass, "
+              "textureless or water)");
   ExpectError(Edit("trajectory:\n", "trajectory:\n  positive_offset_side: up\n"),
               "test.yaml:7: key 'trajectory.positive_offset_side': 'up' is not one of: left, right");
   ExpectError(Edit("  terrain:", "  objects:\n    - {type: bush, position: [0, 0]}\n  terrain:"),

@@ -211,7 +211,7 @@ TEST(WorldStats, JsonReadsBackToTheSummary) {
   EXPECT_EQ(j.at("path_length").get<double>(), m.path_length);
   ASSERT_EQ(j.at("shares").size(), static_cast<std::size_t>(kNumImageClasses));
   for (int k = 0; k < kNumImageClasses; ++k) {
-    const nlohmann::json& c = j.at("shares").at(ImageClassName(static_cast<ImageClass>(k)));
+    const nlohmann::json& c = j.at("shares").at(std::string(vantage::Name(static_cast<ImageClass>(k))));
     EXPECT_EQ(c.at("mean").get<double>(), m.classes[k].mean) << k;
     EXPECT_EQ(c.at("min").get<double>(), m.classes[k].min) << k;
     EXPECT_EQ(c.at("max").get<double>(), m.classes[k].max) << k;

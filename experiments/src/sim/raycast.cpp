@@ -28,20 +28,6 @@ bool TerrainBand(const HeightField& h, const Eigen::Vector3d& o, const Eigen::Ve
 
 }  // namespace
 
-const char* HitPartName(HitPart p) {
-  switch (p) {
-    case HitPart::kTerrain:
-      return "terrain";
-    case HitPart::kTrunk:
-      return "trunk";
-    case HitPart::kCrown:
-      return "crown";
-    case HitPart::kStele:
-      return "stele";
-  }
-  return "unknown";
-}
-
 RayCaster::RayCaster(const World& world, const RayCastOptions& options)
     : world_(&world), options_(options) {
   const std::vector<ObjectSpec>& specs = world.options().objects;

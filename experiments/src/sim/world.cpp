@@ -56,26 +56,6 @@ constexpr int kMaxObjectBin = 30;
 
 }  // namespace
 
-const char* SurfaceClassName(SurfaceClass c) {
-  switch (c) {
-    case SurfaceClass::kGrass:
-      return "grass";
-    case SurfaceClass::kTextureless:
-      return "textureless";
-    case SurfaceClass::kWater:
-      return "water";
-    case SurfaceClass::kObject:
-      return "object";
-  }
-  return "unknown";
-}
-
-std::optional<SurfaceClass> ParseGroundSurfaceClass(const std::string& name) {
-  if (name == "grass") return SurfaceClass::kGrass;
-  if (name == "textureless") return SurfaceClass::kTextureless;
-  if (name == "water") return SurfaceClass::kWater;
-  return std::nullopt;
-}
 
 bool SurfaceModel::IsValid(std::string* error) const {
   if (!std::isfinite(keypoint_density) || keypoint_density < 0.0)

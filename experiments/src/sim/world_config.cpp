@@ -14,6 +14,9 @@
 namespace vantage::sim {
 namespace {
 
+// Regions and the background are ground; objects carry their own class.
+bool IsGround(SurfaceClass c) { return c != SurfaceClass::kObject; }
+
 // Guards against absurd values, not model limits (docs/simulation.md gives the ranges).
 constexpr int kMaxDescriptorPrototypes = 1'000'000;
 constexpr int kMaxTerrainComponents = 64;
@@ -80,6 +83,8 @@ const OptionSchema<WorldOptions>& WorldSchema() {
                &WorldOptions::seed)
           .Add({.key = "background", .doc = "ground class outside the regions"},
                &WorldOptions::background)
+          .Require({"background"}, "must be a ground class (grass, textureless or water)",
+                   [](const WorldOptions& w) { return IsGround(w.background); })
           .Include(&WorldOptions::grass, SurfaceModelSchema("surfaces.grass."))
           .Include(&WorldOptions::textureless, SurfaceModelSchema("surfaces.textureless."))
           .Include(&WorldOptions::terrain, TerrainSchema("terrain."));
@@ -102,6 +107,8 @@ const OptionSchema<Region>& RegionSchema() {
           .Add({.key = "name", .doc = "region name"}, &Region::name)
           .Add({.key = "surface", .doc = "ground class of the region (required)"},
                &Region::surface)
+          .Require({"surface"}, "must be a ground class (grass, textureless or water)",
+                   [](const Region& r) { return IsGround(r.surface); })
           .Add({.key = "priority",
                 .doc = "where regions overlap the highest wins",
                 .lo = -kMaxRegionPriority,

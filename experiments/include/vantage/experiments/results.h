@@ -14,11 +14,13 @@
 //   VANTAGE_RETURN_IF_ERROR(WriteRunRecord(r, "results/sim2"));
 //   StatusOr<std::vector<RunRecord>> all = ReadRunRecords({"results/sim2", "results/shard1"});
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/common/status.h"
 
 namespace vantage {
@@ -28,7 +30,11 @@ enum class RunOutcome {
   kTrackingLost,  // SLAM lost tracking (the paper's × markers); failure_* fields are set
   kError,         // the run could not be carried out (bad config, numeric failure); see message
 };
-const char* RunOutcomeName(RunOutcome o);
+constexpr std::array<EnumName<RunOutcome>, 3> EnumNames(RunOutcome) {
+  return {{{RunOutcome::kOk, "ok"},
+           {RunOutcome::kTrackingLost, "tracking_lost"},
+           {RunOutcome::kError, "error"}}};
+}
 bool ParseRunOutcome(const std::string& s, RunOutcome* out);
 
 struct RunRecord {

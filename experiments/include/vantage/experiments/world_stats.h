@@ -29,6 +29,7 @@
 #include "vantage/common/status.h"
 #include "vantage/experiments/frame.h"
 #include "vantage/experiments/sim/raycast.h"
+#include "vantage/common/enum_names.h"
 #include "vantage/experiments/sim/world_config.h"
 
 namespace vantage {
@@ -36,7 +37,13 @@ namespace vantage {
 enum class ImageClass { kWater = 0, kGrass, kTextureless, kObject, kOutOfRange };
 inline constexpr int kNumImageClasses = 5;
 // "water", "grass", "textureless", "object", "out_of_range".
-const char* ImageClassName(ImageClass c);
+constexpr std::array<EnumName<ImageClass>, 5> EnumNames(ImageClass) {
+  return {{{ImageClass::kWater, "water"},
+           {ImageClass::kGrass, "grass"},
+           {ImageClass::kTextureless, "textureless"},
+           {ImageClass::kObject, "object"},
+           {ImageClass::kOutOfRange, "out_of_range"}}};
+}
 
 // Share of the image on each class, indexed by ImageClass; sums to 1.
 struct ImageShares {

@@ -30,17 +30,24 @@
 //   if (hit && hit->surface == SurfaceClass::kWater) ...
 //   std::optional<RayHit> h2 = CastRay(world, o, d, 10.0);   // one-off convenience
 
+#include <array>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <optional>
 #include <vector>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/experiments/sim/world.h"
 
 namespace vantage::sim {
 
 enum class HitPart { kTerrain, kTrunk, kCrown, kStele };
-const char* HitPartName(HitPart p);
+constexpr std::array<EnumName<HitPart>, 4> EnumNames(HitPart) {
+  return {{{HitPart::kTerrain, "terrain"},
+           {HitPart::kTrunk, "trunk"},
+           {HitPart::kCrown, "crown"},
+           {HitPart::kStele, "stele"}}};
+}
 
 struct RayHit {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();

@@ -46,6 +46,7 @@
 //   w->GroundLandmarksInCell(bin, i, j, &cell);     // procedural ground, any cell, any order
 //   w->ForEachObjectLandmarkNear(bin, center_xy, 10.0, [&](const Landmark& l) { ... });
 
+#include <array>
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
@@ -53,6 +54,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/common/enum_names.h"
 #include "vantage/common/status.h"
 #include "vantage/experiments/frame.h"
 #include "vantage/experiments/sim/terrain.h"
@@ -60,9 +62,12 @@
 namespace vantage::sim {
 
 enum class SurfaceClass { kGrass, kTextureless, kWater, kObject };
-const char* SurfaceClassName(SurfaceClass c);
-// "grass", "textureless", "water" (not "object").
-std::optional<SurfaceClass> ParseGroundSurfaceClass(const std::string& name);
+constexpr std::array<EnumName<SurfaceClass>, 4> EnumNames(SurfaceClass) {
+  return {{{SurfaceClass::kGrass, "grass"},
+           {SurfaceClass::kTextureless, "textureless"},
+           {SurfaceClass::kWater, "water"},
+           {SurfaceClass::kObject, "object"}}};
+}
 
 // Landmark model of one class: keypoint density, texture strength and descriptor similarity.
 struct SurfaceModel {

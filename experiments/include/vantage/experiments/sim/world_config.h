@@ -61,13 +61,6 @@ constexpr std::array<EnumName<ObjectKind>, 2> EnumNames(ObjectKind) {
 constexpr std::array<EnumName<OffsetSide>, 2> EnumNames(OffsetSide) {
   return {{{OffsetSide::kLeft, "left"}, {OffsetSide::kRight, "right"}}};
 }
-// The ground classes only (as ParseGroundSurfaceClass): a region or the background cannot be
-// an object, so Name(SurfaceClass::kObject) is "?" — SurfaceClassName() names every class.
-constexpr std::array<EnumName<SurfaceClass>, 3> EnumNames(SurfaceClass) {
-  return {{{SurfaceClass::kGrass, "grass"},
-           {SurfaceClass::kTextureless, "textureless"},
-           {SurfaceClass::kWater, "water"}}};
-}
 
 struct WorldConfig {
   std::string source;  // file name (or the name given to LoadWorldConfigFromString)
