@@ -240,12 +240,12 @@ const OptionSchema<UsvOptions>& UsvSchema() {
                 .lo = 1, .hi = kMaxUsvYaws},
                &O::num_yaws)
           .Add({.key = "usv.horizontal_fov_deg", .unit = "deg",
-                .doc = "horizontal field of view USV scores (Table I)", .lo = 0.0, .hi = 360.0,
-                .scale = kDegToRad, .lo_open = true},
+                .doc = "horizontal field of view USV scores (Table I)", .lo = 0.0, .hi = 180.0,
+                .scale = kDegToRad, .lo_open = true, .hi_open = true},
                &O::horizontal_fov)
           .Add({.key = "usv.vertical_fov_deg", .unit = "deg",
                 .doc = "vertical field of view USV scores (Table I)", .lo = 0.0, .hi = 180.0,
-                .scale = kDegToRad, .lo_open = true},
+                .scale = kDegToRad, .lo_open = true, .hi_open = true},
                &O::vertical_fov)
           .Add({.key = "usv.max_range", .unit = "m", .doc = "range USV scores (Table I)",
                 .lo = 0.0, .lo_open = true},
@@ -325,7 +325,12 @@ const OptionSchema<IglovOptions>& IglovSchema() {
           .Include(&O::common, PlannerCommonSchema())
           .Include(&O::polynomial, polynomial)
           .Include(&O::best_point, best_point)
-          .Include(&O::horizon, horizon);
+          .Include(&O::horizon, horizon)
+          .Require({"polynomial.degree", "sampling.n_sp", "sampling.theta_max_deg"},
+                   "a degree-n fit needs >= n + 1 samples per circle (N_SP + 1 within ±θ_max)",
+                   [](const O& o) {
+                     return o.common.sampling.points_per_circle() >= o.polynomial.degree + 1;
+                   });
   return s;
 }
 

@@ -152,14 +152,22 @@ const OptionSchema<CeresGradientSolver::Options>& CeresGradientSolver::Options::
                      &O::ncg_type, {"fletcher_reeves", "polak_ribiere", "hestenes_stiefel"})
           .AddChoice({.key = "line_search", .doc = "Ceres requires wolfe for lbfgs and bfgs"},
                      &O::line_search, {"wolfe", "armijo"})
-          .Add({.key = "lbfgs_rank", .doc = "LBFGS memory (Ceres' max_lbfgs_rank default)"},
-               &O::lbfgs_rank)
-          .Add({.key = "max_iterations", .doc = "outer iterations (>= 1)"}, &O::max_iterations)
-          .Add({.key = "function_tolerance", .doc = "|Δf|/f convergence (Ceres' default: 1e-6)"},
+          .Add(
+              {.key = "lbfgs_rank", .doc = "LBFGS memory (Ceres' max_lbfgs_rank default)", .lo = 1},
+              &O::lbfgs_rank)
+          .Add({.key = "max_iterations", .doc = "outer iterations (>= 1)", .lo = 1},
+               &O::max_iterations)
+          .Add({.key = "function_tolerance",
+                .doc = "|Δf|/f convergence (Ceres' default: 1e-6)",
+                .lo = 0.0},
                &O::function_tolerance)
-          .Add({.key = "gradient_tolerance", .doc = "∞-norm of the reparameterised gradient"},
+          .Add({.key = "gradient_tolerance",
+                .doc = "∞-norm of the reparameterised gradient",
+                .lo = 0.0},
                &O::gradient_tolerance)
-          .Add({.key = "parameter_tolerance", .doc = "relative step size (Ceres' default: 1e-8)"},
+          .Add({.key = "parameter_tolerance",
+                .doc = "relative step size (Ceres' default: 1e-8)",
+                .lo = 0.0},
                &O::parameter_tolerance);
   return s;
 }

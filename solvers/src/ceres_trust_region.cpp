@@ -109,13 +109,19 @@ const OptionSchema<CeresTrustRegionSolver::Options>& CeresTrustRegionSolver::Opt
                      {"traditional", "subspace"})
           .AddChoice({.key = "linear_solver", .doc = "dense factorisation of the step equations"},
                      &O::linear_solver, {"dense_qr", "dense_normal_cholesky"})
-          .Add({.key = "max_iterations", .doc = "trust-region iterations (>= 1)"}, &O::max_iterations)
-          .Add({.key = "function_tolerance", .doc = "Ceres' function_tolerance (its default: 1e-6)"},
+          .Add({.key = "max_iterations", .doc = "trust-region iterations (>= 1)", .lo = 1},
+               &O::max_iterations)
+          .Add({.key = "function_tolerance",
+                .doc = "Ceres' function_tolerance (its default: 1e-6)",
+                .lo = 0.0},
                &O::function_tolerance)
-          .Add({.key = "gradient_tolerance", .doc = "Ceres' gradient_tolerance (its default: 1e-10)"},
+          .Add({.key = "gradient_tolerance",
+                .doc = "Ceres' gradient_tolerance (its default: 1e-10)",
+                .lo = 0.0},
                &O::gradient_tolerance)
           .Add({.key = "parameter_tolerance",
-                .doc = "Ceres' parameter_tolerance (its default: 1e-8)"},
+                .doc = "Ceres' parameter_tolerance (its default: 1e-8)",
+                .lo = 0.0},
                &O::parameter_tolerance);
   return s;
 }

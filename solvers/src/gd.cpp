@@ -80,26 +80,55 @@ const OptionSchema<GradientDescentSolver::Options>& GradientDescentSolver::Optio
   using O = Options;
   static const OptionSchema<O> s =
       OptionSchema<O>()
-          .Add({.key = "line_search", .doc = "fixed (the paper's Eq. 23-25 step) or armijo (converges)"},
+          .Add({.key = "line_search",
+                .doc = "fixed (the paper's Eq. 23-25 step) or armijo (converges)"},
                &O::line_search)
-          .Add({.key = "step", .doc = "the fixed step, or armijo's first trial step (> 0)"}, &O::step)
-          .Add({.key = "max_iterations", .doc = "gradient steps per solve (>= 1)"}, &O::max_iterations)
+          .Add({.key = "step",
+                .doc = "the fixed step, or armijo's first trial step (> 0)",
+                .lo = 0.0,
+                .lo_open = true},
+               &O::step)
+          .Add({.key = "max_iterations", .doc = "gradient steps per solve (>= 1)", .lo = 1},
+               &O::max_iterations)
           .Add({.key = "gradient_tolerance",
-                .doc = "stop at this projected-gradient ∞-norm (>= 0; use >= 1e-6 with armijo)"},
+                .doc = "stop at this projected-gradient ∞-norm (>= 0; use >= 1e-6 with armijo)",
+                .lo = 0.0},
                &O::gradient_tolerance)
           .Add({.key = "function_tolerance",
-                .doc = "stop when a step decreases f by at most this × max(|f|, 1); 0 = off"},
+                .doc = "stop when a step decreases f by at most this × max(|f|, 1); 0 = off",
+                .lo = 0.0},
                &O::function_tolerance)
-          .Add({.key = "armijo_c", .doc = "armijo: sufficient-decrease constant in (0, 1)"},
+          .Add({.key = "armijo_c",
+                .doc = "armijo: sufficient-decrease constant in (0, 1)",
+                .lo = 0.0,
+                .hi = 1.0,
+                .lo_open = true,
+                .hi_open = true},
                &O::armijo_c)
-          .Add({.key = "backtrack_factor", .doc = "armijo: trial step multiplier on rejection, in (0, 1)"},
+          .Add({.key = "backtrack_factor",
+                .doc = "armijo: trial step multiplier on rejection, in (0, 1)",
+                .lo = 0.0,
+                .hi = 1.0,
+                .lo_open = true,
+                .hi_open = true},
                &O::backtrack_factor)
-          .Add({.key = "max_backtracks", .doc = "armijo: rejections before kNoProgress (>= 1)"},
+          .Add({.key = "max_backtracks",
+                .doc = "armijo: rejections before kNoProgress (>= 1)",
+                .lo = 1},
                &O::max_backtracks)
-          .Add({.key = "trial_step", .doc = "armijo: bb (Barzilai-Borwein) or growth"}, &O::trial_step)
-          .Add({.key = "step_growth", .doc = "trial_step = growth: next trial = this × last step (>= 1)"},
+          .Add({.key = "trial_step", .doc = "armijo: bb (Barzilai-Borwein) or growth"},
+               &O::trial_step)
+          .Add({.key = "step_growth",
+                .doc = "trial_step = growth: next trial = this × last step (>= 1)",
+                .lo = 1.0},
                &O::step_growth)
-          .Add({.key = "max_step", .doc = "cap of the trial step (>= step)"}, &O::max_step);
+          .Add({.key = "max_step",
+                .doc = "cap of the trial step (>= step)",
+                .lo = 0.0,
+                .lo_open = true},
+               &O::max_step)
+          .Require({"max_step", "step"}, "max_step must be >= step",
+                   [](const O& o) { return o.max_step >= o.step; });
   return s;
 }
 

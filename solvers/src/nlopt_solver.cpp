@@ -171,22 +171,35 @@ const OptionSchema<NloptSolver::Options>& NloptSolver::Options::Schema() {
       OptionSchema<O>()
           .AddChoice({.key = "local_algorithm", .doc = "subsidiary optimiser of AUGLAG / MLSL"},
                      &O::local_algorithm, AlgorithmNameList())
-          .Add({.key = "xtol_rel", .doc = "relative x tolerance; 0 = off (global algorithms: 0)"},
+          .Add({.key = "xtol_rel",
+                .doc = "relative x tolerance; 0 = off (global algorithms: 0)",
+                .lo = 0.0},
                &O::xtol_rel)
-          .Add({.key = "ftol_rel", .doc = "relative f tolerance; 0 = off (global algorithms: 0)"},
+          .Add({.key = "ftol_rel",
+                .doc = "relative f tolerance; 0 = off (global algorithms: 0)",
+                .lo = 0.0},
                &O::ftol_rel)
-          .Add({.key = "xtol_abs", .doc = "absolute x tolerance, all coordinates; 0 = off"},
+          .Add({.key = "xtol_abs",
+                .doc = "absolute x tolerance, all coordinates; 0 = off",
+                .lo = 0.0},
                &O::xtol_abs)
-          .Add({.key = "ftol_abs", .doc = "absolute f tolerance; 0 = off"}, &O::ftol_abs)
-          .Add({.key = "max_evaluations", .doc = "objective evaluations (>= 1)"},
+          .Add({.key = "ftol_abs", .doc = "absolute f tolerance; 0 = off", .lo = 0.0}, &O::ftol_abs)
+          .Add({.key = "max_evaluations", .doc = "objective evaluations (>= 1)", .lo = 1},
                &O::max_evaluations)
-          .Add({.key = "max_time_seconds", .unit = "s", .doc = "wall-clock budget; 0 = none"},
+          .Add({.key = "max_time_seconds",
+                .unit = "s",
+                .doc = "wall-clock budget; 0 = none",
+                .lo = 0.0},
                &O::max_time_seconds)
-          .Add({.key = "constraint_tolerance", .doc = "NLopt's feasibility tolerance per c(x) <= 0"},
+          .Add({.key = "constraint_tolerance",
+                .doc = "NLopt's feasibility tolerance per c(x) <= 0",
+                .lo = 0.0},
                &O::constraint_tolerance)
-          .Add({.key = "initial_step", .doc = "initial step of derivative-free algorithms; 0 = NLopt's"},
+          .Add({.key = "initial_step",
+                .doc = "initial step of derivative-free algorithms; 0 = NLopt's",
+                .lo = 0.0},
                &O::initial_step)
-          .Add({.key = "vector_storage", .doc = "LBFGS/MMA memory; 0 = NLopt's heuristic"},
+          .Add({.key = "vector_storage", .doc = "LBFGS/MMA memory; 0 = NLopt's heuristic", .lo = 0},
                &O::vector_storage)
           .Add({.key = "seed", .doc = "seed of NLopt's generator for randomised algorithms"},
                &O::seed);

@@ -106,19 +106,37 @@ const OptionSchema<SamplingSolver::Options>& SamplingSolver::Options::Schema() {
   static const OptionSchema<O> s =
       OptionSchema<O>()
           .Add({.key = "seed", .doc = "seed of the random search"}, &O::seed)
-          .Add({.key = "random_samples", .doc = "uniform random samples first (>= 0)"},
+          .Add({.key = "random_samples", .doc = "uniform random samples first (>= 0)", .lo = 0},
                &O::random_samples)
-          .Add({.key = "cem_iterations", .doc = "cross-entropy iterations (>= 0)"},
+          .Add({.key = "cem_iterations", .doc = "cross-entropy iterations (>= 0)", .lo = 0},
                &O::cem_iterations)
-          .Add({.key = "cem_samples", .doc = "samples per cross-entropy iteration (>= 2)"},
+          .Add({.key = "cem_samples", .doc = "samples per cross-entropy iteration (>= 2)", .lo = 2},
                &O::cem_samples)
-          .Add({.key = "elite_fraction", .doc = "share of samples kept as elites, in (0, 1]"},
+          .Add({.key = "elite_fraction",
+                .doc = "share of samples kept as elites, in (0, 1]",
+                .lo = 0.0,
+                .hi = 1.0,
+                .lo_open = true},
                &O::elite_fraction)
-          .Add({.key = "smoothing", .doc = "weight of the new elites, in (0, 1]"}, &O::smoothing)
-          .Add({.key = "initial_sigma_fraction", .doc = "initial σ as a share of the box (> 0)"},
+          .Add({.key = "smoothing",
+                .doc = "weight of the new elites, in (0, 1]",
+                .lo = 0.0,
+                .hi = 1.0,
+                .lo_open = true},
+               &O::smoothing)
+          .Add({.key = "initial_sigma_fraction",
+                .doc = "initial σ as a share of the box (> 0)",
+                .lo = 0.0,
+                .lo_open = true},
                &O::initial_sigma_fraction)
-          .Add({.key = "radius", .doc = "half-width for unbounded coordinates (> 0)"}, &O::radius)
-          .Add({.key = "sigma_tolerance", .doc = "stop when every σ is below this (>= 0)"},
+          .Add({.key = "radius",
+                .doc = "half-width for unbounded coordinates (> 0)",
+                .lo = 0.0,
+                .lo_open = true},
+               &O::radius)
+          .Add({.key = "sigma_tolerance",
+                .doc = "stop when every σ is below this (>= 0)",
+                .lo = 0.0},
                &O::sigma_tolerance);
   return s;
 }

@@ -269,7 +269,8 @@ TEST(OptionSchema, RequirementNamesItsKeysValuesAndWhereSet) {
   EXPECT_EQ(st.message(), "--set: keys 'lim.min_deg' = 30, 'lim.max_deg' = 10: min <= max");
   // One key set, crossing the other's default (1 rad = 57.3°): the message still names both.
   std::map<std::string, std::string> one = {{"lim.min_deg", "60"}};
-  const Status st1 = LimitsSchema().Read(MapOptionSource(one, "a.yaml:9"), &h);
+  Holder fresh;
+  const Status st1 = LimitsSchema().Read(MapOptionSource(one, "a.yaml:9"), &fresh);
   ASSERT_FALSE(st1.ok());
   EXPECT_NE(st1.message().find("a.yaml:9: keys 'lim.min_deg' = 60, 'lim.max_deg' = 57.2957795131"),
             std::string::npos)

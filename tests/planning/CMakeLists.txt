@@ -15,7 +15,7 @@ add_test(NAME vantage_plan_cli_json
          COMMAND vantage plan --map ${PLAN_DATA}/cli_map.csv --trajectory ${PLAN_DATA}/cli_base.tum
                  --solver nlopt-lbfgs --json)
 set_tests_properties(vantage_plan_cli_json PROPERTIES PASS_REGULAR_EXPRESSION
-  "\"t\": 0\\.2[0-9]*, \"landing_point\": \\[[-0-9.e]+, [0-9.e]+, [-0-9.e]+\\], \"yaw\": [0-9.e]+, \"pitch\": [-0-9.e]+, \"objective\": [-0-9.e]+, \"status\": \"OK\".*\"summary\": {\"solver\": \"nlopt-lbfgs\"")
+  "\"t\":0\\.2[0-9]*,\"landing_point\":\\[[-0-9.e]+,[0-9.e]+,[-0-9.e]+\\],\"yaw\":[0-9.e]+,\"pitch\":[-0-9.e]+,\"objective\":[-0-9.e]+,\"status\":\"OK\".*\"summary\":{\"solver\":\"nlopt-lbfgs\"")
 add_test(NAME vantage_plan_cli_bad_trajectory
          COMMAND vantage plan --map ${PLAN_DATA}/cli_map.csv --trajectory ${PLAN_DATA}/cli_bad.tum)
 set_tests_properties(vantage_plan_cli_bad_trajectory PROPERTIES WILL_FAIL FALSE

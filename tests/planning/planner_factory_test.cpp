@@ -182,12 +182,14 @@ TEST(PlannerFactory, IglovConfigKeysAreValidatedWithTheirKeyAndValues) {
     const Status s = ValidateExperimentConfig(*cfg);
     EXPECT_EQ(s.ok(), c.ok) << c.set.back() << ": " << s.ToString();
   }
-  // θ_max below Δθ: the sampling options' check, named by its field.
+  // θ_max below Δθ: the schema's requirement, named by both keys as written, where θ_max was set.
   StatusOr<Config> narrow = LoadExperimentConfig("", {"sampling.theta_max_deg=5"});
   ASSERT_TRUE(narrow.ok());
   const Status n = ValidateExperimentConfig(*narrow);
   ASSERT_FALSE(n.ok());
-  EXPECT_NE(n.message().find("sector_half_angle"), std::string::npos) << n.message();
+  EXPECT_NE(n.message().find("--set: keys 'sampling.theta_max_deg' = 5, 'sampling.delta_theta_deg' = 20"),
+            std::string::npos)
+      << n.message();
   for (const char* good : {"planner.preset=release", "planner.preset=release_fixed",
                            "map.block=position", "map.fisher=release",
                            "map.fisher=release_uncertainty", "sampling.theta_max_deg=60",

@@ -247,7 +247,8 @@ StatusOr<std::unique_ptr<Planner>> CreateIglovPlanner(const IglovOptions& o,
   const bool constrained = o.horizon.constrain_gimbal || std::isfinite(o.horizon.max_angle_change);
   if (constrained && !solver->Capabilities().inequality_constraints) {
     return Status::InvalidArgument(
-        "iglov: horizon constraints (constrain_gimbal / max_angle_change) need a solver that "
+        "iglov: horizon constraints (keys 'horizon.constrain_gimbal' / "
+        "'horizon.max_angle_change_deg') need a solver (key 'solver.name') that "
         "supports inequality constraints; '" +
         solver->Name() + "' does not (" + solver->Capabilities().Describe() +
         "), e.g. nlopt:LD_SLSQP, nlopt:LN_COBYLA or sampling");

@@ -359,7 +359,7 @@ class OptionSchema {
 
   // A requirement across fields, e.g. min <= max: `holds` is checked after Read() has read
   // every key, and its failure names `keys` (declared keys of this schema), their values and
-  // where the last of them that the source sets was set:
+  // where the first of them that the source sets was set (list the rule's subject first):
   //   configs/x.yaml:7: keys 'gimbal.min_pitch_deg' = 30, 'gimbal.max_pitch_deg' = 10: min <= max
   // Requirements of an included schema come along with its fields.
   OptionSchema& Require(std::vector<std::string> keys, std::string requirement,
@@ -412,19 +412,25 @@ class OptionSchema {
 
  private:
   Status RequirementFailure(const Requirement& r, const OptionSource& source, const S& s) const {
-    std::string where = "defaults";
-    std::string keys;
-    for (const std::string& key : r.keys) {
+    std::string where;
+    std::string keys = r.keys.size() == 1 ? "key " : "keys ";
+    for (size_t i = 0; i < r.keys.size(); ++i) {
+      const std::string& key = r.keys[i];
       const Field* field = nullptr;
       for (const Field& f : fields_) {
         if (f.spec.key == key) field = &f;
       }
-      keys += keys.empty() ? "keys '" : ", '";
-      keys += key + "'";
+      // The key as the source spells it (a YAML source adds its path: "world.background").
+      std::string spelled = key;
+      if (const std::optional<OptionValue> v = source.Get(key)) {
+        if (where.empty()) where = v->where;  // the first key's: the rule's subject
+        spelled = v->key;
+      }
+      keys += (i == 0 ? "'" : ", '") + spelled + "'";
       if (field != nullptr) keys += " = " + field->show(s);
-      if (const std::optional<OptionValue> v = source.Get(key)) where = v->where;
     }
-    return Status::InvalidArgument(where + ": " + keys + ": " + r.requirement);
+    return Status::InvalidArgument((where.empty() ? "defaults" : where) + ": " + keys + ": " +
+                                   r.requirement);
   }
 
   std::vector<Field> fields_;
