@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -147,23 +148,25 @@ std::string PlannerOptionsHelp() {
 // horizon problem grows with L, so a huge L is a memory error rather than a plan.
 constexpr int kMaxHorizon = 100;
 
-int RunPlan(const PlanArgs& a) {
+// The planner's keys from --set and the dedicated flags; nullopt (after a message) when the
+// arguments conflict or are out of range.
+std::optional<PlannerParams> PlannerParamsOf(const PlanArgs& a) {
   if (!a.old_options.empty()) {
     std::cerr << "vantage plan: --option was replaced by --set with the configuration keys of "
                  "`vantage run` (e.g. --set horizon.lambda_smo=0.2; docs/configs.md)\n";
-    return 2;
+    return std::nullopt;
   }
   PlannerParams params;
   for (const std::string& kv : a.options) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) {
       std::cerr << "vantage plan: --set '" << kv << "' is not key=value\n";
-      return 2;
+      return std::nullopt;
     }
     const std::string key = kv.substr(0, eq);
     if (params.count(key) != 0) {
       std::cerr << "vantage plan: --set " << key << " is given twice\n";
-      return 2;
+      return std::nullopt;
     }
     params[key] = kv.substr(eq + 1);
   }
@@ -182,95 +185,121 @@ int RunPlan(const PlanArgs& a) {
     if (std::string(f.flag) == "horizon" && !f.given) {
       std::cerr << "vantage plan: --set horizon.length=" << it->second
                 << ": use --horizon (it also sets how many future poses are given)\n";
-      return 2;
+      return std::nullopt;
     }
     if (f.given) {
       std::cerr << "vantage plan: --" << f.flag << " " << f.value << " conflicts with --set "
                 << f.key << "=" << it->second << "\n";
-      return 2;
+      return std::nullopt;
     }
   }
   if (a.solver_given && a.solver.empty()) {
     std::cerr << "vantage plan: --solver must not be empty (e.g. gd)\n";
-    return 2;
+    return std::nullopt;
   }
   if (a.degree_given && a.degree < 1) {
     std::cerr << "vantage plan: --degree must be >= 1 (got " << a.degree << ")\n";
-    return 2;
+    return std::nullopt;
   }
   if (a.horizon < 1 || a.horizon > kMaxHorizon) {
     std::cerr << "vantage plan: --horizon must be in [1, " << kMaxHorizon << "] (got " << a.horizon
               << ")\n";
-    return 2;
+    return std::nullopt;
   }
   if (a.solver_given) params["solver.name"] = a.solver;
   if (a.degree_given) params["polynomial.degree"] = std::to_string(a.degree);
   if (a.planner == "iglov") params["horizon.length"] = std::to_string(a.horizon);
-  const MapOptionSource source(params, "--set");
-  auto planner = CreatePlanner(a.planner, source);
-  Status st = planner.ok() ? source.CheckAllUsed() : planner.status();
-  if (!st.ok()) {
-    std::cerr << "vantage plan: " << st.ToString() << "\n";
-    return 2;
-  }
+  return params;
+}
+
+// The information map of the point file; *exit_code is set on failure (1: the file, 2: the
+// options).
+std::optional<InformationMap> MapOf(const PlanArgs& a, int* exit_code) {
   auto points = ReadPointFile(a.map_path);
   if (!points.ok()) {
     std::cerr << "vantage plan: " << points.status().ToString() << "\n";
-    return 1;
-  }
-  auto trajectory = ReadTumBaseTrajectory(a.trajectory_path);
-  if (!trajectory.ok()) {
-    std::cerr << "vantage plan: " << trajectory.status().ToString() << "\n";
-    return 1;
+    *exit_code = 1;
+    return std::nullopt;
   }
   InformationMapOptions map_options;
   map_options.resolution = a.resolution;
   auto map = InformationMap::Create(map_options);
   if (!map.ok()) {
     std::cerr << "vantage plan: " << map.status().ToString() << "\n";
-    return 2;
+    *exit_code = 2;
+    return std::nullopt;
   }
   for (const MapPoint& p : *points) {
     if (Status s = map->Insert(p.id, p.position); !s.ok()) {
       std::cerr << "vantage plan: " << a.map_path << ": point id " << p.id << ": " << s.ToString()
                 << "\n";
-      return 1;
+      *exit_code = 1;
+      return std::nullopt;
     }
+  }
+  return std::move(*map);
+}
+
+// The planner's input at pose k: up to `horizon` future positions and a finite-difference
+// velocity (forward, or backward at the last pose).
+PlanningInput InputAt(const std::vector<StampedBasePose>& traj, size_t k, int horizon,
+                      const InformationMap& map) {
+  PlanningInput in;
+  in.map = &map;
+  in.time = traj[k].time;
+  in.base_pose = traj[k].pose;
+  for (size_t j = k + 1; j < traj.size() && j <= k + static_cast<size_t>(horizon); ++j) {
+    in.future_base_positions.push_back(traj[j].pose.translation());
+  }
+  const size_t i0 = k + 1 < traj.size() ? k : (k > 0 ? k - 1 : k);
+  const size_t i1 = k + 1 < traj.size() ? k + 1 : k;
+  if (i1 > i0) {
+    in.base_velocity = (traj[i1].pose.translation() - traj[i0].pose.translation()) /
+                       (traj[i1].time - traj[i0].time);
+  }
+  return in;
+}
+
+// One CSV row (the header is printed by RunPlan).
+void PrintCsvRow(double time, const PlanResult& r) {
+  char buf[512];
+  std::snprintf(buf, sizeof(buf), "%.9f,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.9g,%.4f,", time,
+                std::string(vantage::Name(r.status)).c_str(), r.landing_point.x(),
+                r.landing_point.y(), r.landing_point.z(), r.yaw, r.pitch, r.objective,
+                r.planning_time_seconds * 1e3);
+  std::cout << buf << CsvField(r.message) << ","
+            << CsvField(r.solver_summary ? r.solver_summary->BriefReport() : "") << "\n";
+}
+
+int RunPlan(const PlanArgs& a) {
+  const std::optional<PlannerParams> params = PlannerParamsOf(a);
+  if (!params) return 2;
+  const MapOptionSource source(*params, "--set");
+  auto planner = CreatePlanner(a.planner, source);
+  Status st = planner.ok() ? source.CheckAllUsed() : planner.status();
+  if (!st.ok()) {
+    std::cerr << "vantage plan: " << st.ToString() << "\n";
+    return 2;
+  }
+  int exit_code = 0;
+  const std::optional<InformationMap> map = MapOf(a, &exit_code);
+  if (!map) return exit_code;
+  auto trajectory = ReadTumBaseTrajectory(a.trajectory_path);
+  if (!trajectory.ok()) {
+    std::cerr << "vantage plan: " << trajectory.status().ToString() << "\n";
+    return 1;
   }
   const std::vector<StampedBasePose>& traj = *trajectory;
-  if (a.json) {
-    std::cout << "[\n";
-  } else {
-    std::cout << "t,status,x,y,z,yaw,pitch,objective,planning_time_ms,message,summary\n";
-  }
+  std::cout << (a.json ? "[\n" : "t,status,x,y,z,yaw,pitch,objective,planning_time_ms,message,summary\n");
   std::size_t failed = 0;
   for (size_t k = 0; k < traj.size(); ++k) {
-    PlanningInput in;
-    in.map = &*map;
-    in.time = traj[k].time;
-    in.base_pose = traj[k].pose;
-    for (size_t j = k + 1; j < traj.size() && j <= k + static_cast<size_t>(a.horizon); ++j) {
-      in.future_base_positions.push_back(traj[j].pose.translation());
-    }
-    // Finite-difference velocity: forward, or backward at the last pose.
-    const size_t i0 = k + 1 < traj.size() ? k : (k > 0 ? k - 1 : k);
-    const size_t i1 = k + 1 < traj.size() ? k + 1 : k;
-    if (i1 > i0) {
-      in.base_velocity = (traj[i1].pose.translation() - traj[i0].pose.translation()) /
-                         (traj[i1].time - traj[i0].time);
-    }
+    const PlanningInput in = InputAt(traj, k, a.horizon, *map);
     const PlanResult r = (*planner)->Plan(in);
     if (r.status == PlanStatus::kFailed) ++failed;
     if (a.json) {
       std::cout << "  " << PlanJson(in.time, r).dump() << (k + 1 < traj.size() ? "," : "") << "\n";
     } else {
-      char buf[512];
-      std::snprintf(buf, sizeof(buf), "%.9f,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.9g,%.4f,", in.time,
-                    std::string(vantage::Name(r.status)).c_str(), r.landing_point.x(),
-                    r.landing_point.y(), r.landing_point.z(), r.yaw, r.pitch, r.objective,
-                    r.planning_time_seconds * 1e3);
-      std::cout << buf << CsvField(r.message) << ","
-                << CsvField(r.solver_summary ? r.solver_summary->BriefReport() : "") << "\n";
+      PrintCsvRow(in.time, r);
     }
   }
   if (a.json) std::cout << "]\n";

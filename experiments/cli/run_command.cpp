@@ -98,7 +98,7 @@ class Progress {
     }
     if (!tty_) {
       std::fprintf(stderr, "[%d/%d] %s: %s%s%s (%.1f s)%s\n", done_, total_, r.run_id.c_str(),
-                   RunOutcomeName(r.outcome), r.message.empty() ? "" : " — ", r.message.c_str(),
+                   std::string(vantage::Name(r.outcome)).c_str(), r.message.empty() ? "" : " — ", r.message.c_str(),
                    r.wall_time_seconds, done_ < total_ ? (", ETA " + EtaLocked()).c_str() : "");
     }
   }
@@ -189,18 +189,11 @@ Status PrepareOutDir(const std::string& dir) {
   return Status::Ok();
 }
 
-int Execute(const Config& base, std::vector<RunSpec> runs, int jobs, const std::string& out,
-            bool print_table, const std::vector<std::string>& planner_order = {}) {
-  // The base config's hash is part of every run id: changing the config never reuses
-  // records of another config from the same folder.
-  const std::string hash = base.Hash();
-  if (out.empty()) {
-    std::cerr << "vantage: --out must name a folder (got '')\n";
-    return 2;
-  }
-  // Every run's configuration is checked before anything runs or is written. The content of
-  // the files a run reads (its world) is part of its id, so that an edited world is rerun.
-  for (RunSpec& r : runs) {
+// Checks every run's configuration before anything runs or is written, and gives each run its
+// id. The content of the files a run reads (its world) is part of its id, so that an edited
+// world is rerun. False (after a message) for a bad run or two runs with one id.
+bool AssignRunIds(const Config& base, const std::string& hash, std::vector<RunSpec>* runs) {
+  for (RunSpec& r : *runs) {
     Config c = base;
     Status st;
     for (const auto& [key, value] : r.params) {
@@ -212,7 +205,7 @@ int Execute(const Config& base, std::vector<RunSpec> runs, int jobs, const std::
       r.params[kConfigHashParam] = hash;
       std::cerr << "vantage: run " << MakeRunId(r.params, r.seed) << ": "
                 << inputs.status().message() << "\n";
-      return 2;
+      return false;
     }
     r.params[kConfigHashParam] = hash;
     r.params[kInputsHashParam] = *inputs;
@@ -220,13 +213,61 @@ int Execute(const Config& base, std::vector<RunSpec> runs, int jobs, const std::
   }
   // Two runs with one id would run twice and race for one record file.
   std::set<std::string> ids;
-  for (const RunSpec& r : runs) {
+  for (const RunSpec& r : *runs) {
     if (!ids.insert(r.id).second) {
       std::cerr << "vantage: run " << r.id
                 << " appears twice (a planner or seed listed twice?)\n";
-      return 2;
+      return false;
     }
   }
+  return true;
+}
+
+// The APE table of this configuration's records in `out` (the main command's output); 1 on a
+// read error.
+int PrintRunTable(const std::string& out, const std::string& hash,
+                  const std::vector<std::string>& planner_order) {
+  StatusOr<std::vector<RunRecord>> records = ReadRunRecords({out});
+  if (!records.ok()) {
+    std::cerr << "vantage: " << records.status().message() << "\n";
+    return 1;
+  }
+  std::vector<RunRecord> mine;
+  for (RunRecord& r : *records) {
+    if (r.params.count(kConfigHashParam) && r.params.at(kConfigHashParam) == hash) mine.push_back(std::move(r));
+  }
+  TableOptions t;
+  t.group_by = {"planner.name"};
+  t.metrics = {"ape_mean", "ape_rmse"};
+  t.metric_labels = {"APE mean (m)", "APE RMSE (m)"};
+  t.transpose = true;
+  t.group_order = planner_order;
+  StatusOr<std::map<std::string, std::string>> defaults = DefaultParameterValues();
+  if (!defaults.ok()) {
+    std::cerr << "vantage: " << defaults.status().message() << "\n";
+    return 1;
+  }
+  t.defaults = *defaults;
+  // What the table shows (scenario, offset, the run parameters of this configuration).
+  std::cout << FormatTableDescription(DescribeTable(mine, t), t.format) << RenderTable(mine, t);
+  for (const RunRecord& r : mine) {
+    if (r.outcome == RunOutcome::kError) {
+      std::cerr << "error in " << r.run_id << ": " << r.message << "\n";
+    }
+  }
+  return 0;
+}
+
+int Execute(const Config& base, std::vector<RunSpec> runs, int jobs, const std::string& out,
+            bool print_table, const std::vector<std::string>& planner_order = {}) {
+  // The base config's hash is part of every run id: changing the config never reuses
+  // records of another config from the same folder.
+  const std::string hash = base.Hash();
+  if (out.empty()) {
+    std::cerr << "vantage: --out must name a folder (got '')\n";
+    return 2;
+  }
+  if (!AssignRunIds(base, hash, &runs)) return 2;
   if (Status st = PrepareOutDir(out); !st.ok()) {
     std::cerr << "vantage: " << st.message() << "\n";
     return 1;
@@ -276,41 +317,13 @@ int Execute(const Config& base, std::vector<RunSpec> runs, int jobs, const std::
     std::cerr << "vantage: warning: " << out << " has no file locks (flock): " << result->unclaimed
               << " runs ran without a claim, a concurrent sweep may have computed them too\n";
   }
-  if (print_table) {
-    StatusOr<std::vector<RunRecord>> records = ReadRunRecords({out});
-    if (!records.ok()) {
-      std::cerr << "vantage: " << records.status().message() << "\n";
-      return 1;
-    }
-    std::vector<RunRecord> mine;
-    for (RunRecord& r : *records) {
-      if (r.params.count(kConfigHashParam) && r.params.at(kConfigHashParam) == hash) mine.push_back(std::move(r));
-    }
-    TableOptions t;
-    t.group_by = {"planner.name"};
-    t.metrics = {"ape_mean", "ape_rmse"};
-    t.metric_labels = {"APE mean (m)", "APE RMSE (m)"};
-    t.transpose = true;
-    t.group_order = planner_order;
-    StatusOr<std::map<std::string, std::string>> defaults = DefaultParameterValues();
-    if (!defaults.ok()) {
-      std::cerr << "vantage: " << defaults.status().message() << "\n";
-      return 1;
-    }
-    t.defaults = *defaults;
-    // What the table shows (scenario, offset, the run parameters of this configuration).
-    std::cout << FormatTableDescription(DescribeTable(mine, t), t.format) << RenderTable(mine, t);
-    for (const RunRecord& r : mine) {
-      if (r.outcome == RunOutcome::kError) {
-        std::cerr << "error in " << r.run_id << ": " << r.message << "\n";
-      }
-    }
-  }
+  if (print_table) return PrintRunTable(out, hash, planner_order);
   return 0;
 }
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-function-size): CLI11 declarations, one per flag of `vantage run`
 void RegisterRunCommand(CLI::App& app, ExitCode& exit_code) {
   struct Args {
     std::string config;

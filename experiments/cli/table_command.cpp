@@ -72,6 +72,7 @@ std::string FormatTableDescription(const std::string& text, TableFormat format) 
   return out;
 }
 
+// NOLINTNEXTLINE(readability-function-size): CLI11 declarations, one per flag of `vantage table`
 void RegisterTableCommand(CLI::App& app, ExitCode& exit_code) {
   struct Args {
     std::vector<std::string> dirs;

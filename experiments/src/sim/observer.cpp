@@ -216,6 +216,9 @@ double Observer::LandmarkNormal(std::uint64_t landmark_id) const {
   return internal::HashNormal(seed_, landmark_id);
 }
 
+// One frame over one random stream whose draw order fixes every record: a split must keep that
+// order (left open in issue 13).
+// NOLINTNEXTLINE(readability-function-size): see above
 Observation Observer::Observe(const World& world, const Eigen::Isometry3d& T_world_camera,
                               const CameraTwist& twist, int frame_index, double time) const {
   const CameraIntrinsics& K = options_.intrinsics;
