@@ -82,7 +82,7 @@ def mean_ci(values) -> tuple[float, float, int]:
 def load_runs(*dirs) -> pd.DataFrame:
     """All run records under ``<dir>/runs/*.json`` as one row each.
 
-    Columns: run_id, seed, outcome, message, dir, every params key (strings, as stored; known
+    Columns: run_id, seed, outcome, message, dir, git_sha (of the binary), every params key (strings, as stored; known
     numeric keys converted), every metric, failure_{time,x,y,z}. Empty frame if nothing found.
     ``df.attrs["params"]`` lists the params columns. A record without a params key (written
     before the key was a run parameter) has NaN there.
@@ -97,7 +97,7 @@ def load_runs(*dirs) -> pd.DataFrame:
             params.update(dict.fromkeys(r.get("params", {})))
             row = {"run_id": r.get("run_id", f.stem), "seed": r.get("seed"),
                    "outcome": r.get("outcome", "error"), "message": r.get("message", ""),
-                   "dir": str(d)}
+                   "dir": str(d), "git_sha": (r.get("provenance") or {}).get("git_sha")}
             row.update(r.get("params", {}))
             row.update(r.get("metrics", {}) or {})
             for k, v in (r.get("failure") or {}).items():

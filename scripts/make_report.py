@@ -411,6 +411,9 @@ def section_variant_axes(rep, root):
     # Run parameters are read as written ("90"): the angle as a number, for order and format.
     runs["sampling.theta_max_deg"] = runs["sampling.theta_max_deg"].astype(float)
     rep.add("## IGLOV paper preset — sector half-angle × λ_d reading (issue 15)", "")
+    shas = sorted({str(s) for s in runs["git_sha"].dropna().unique()}) if "git_sha" in runs else []
+    rep.add(f"{len(runs)} runs of configs/sweeps/iglov_variants_paper_axes.yaml"
+            + (f" (git {', '.join(shas)})" if shas else "") + ".", "")
     rep.add(VARIANT_HEADER.format("θ_max [deg], λ_d"), "|---|---|---|---|---|---|---|---|---|")
     readings = vr.ordered(runs["gain.penalty"].unique(), ["per_sample", "per_circle", "global"])
     for scen in sorted(runs["experiment.scenario"].dropna().unique()):
