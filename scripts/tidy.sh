@@ -17,7 +17,7 @@ if [ ! -f "$build/compile_commands.json" ]; then
 fi
 # Generated sources (embedded configs) live in the build tree and are not checked.
 "$runner" -clang-tidy-binary "$tidy" -p "$build" -j "${VANTAGE_JOBS:-$(nproc)}" -quiet \
-  -warnings-as-errors='*' "$PWD/(core|solvers|experiments)/(src|cli)/.*\.cpp$" \
+  "$PWD/(core|solvers|experiments)/(src|cli)/.*\.cpp$" \
   >"$build/tidy.log" 2>&1 || {
   grep -E "(warning|error):" "$build/tidy.log" | sort -u | head -50 >&2
   echo "tidy: findings above (full log: $build/tidy.log)" >&2

@@ -20,7 +20,8 @@ void RegisterVersionCommand(CLI::App& app, ExitCode& exit_code) {
 
 }  // namespace vantage::cli
 
-int main(int argc, char** argv) {
+// The registrations before the handler below only build CLI11's option tables.
+int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   vantage::InitLogging(argv[0]);
   CLI::App app{"vantage — active view planning of a gimbal camera for visual SLAM"};
   app.require_subcommand(1);

@@ -62,8 +62,8 @@ const OptionSchema<SamplingOptions>& SamplingSchema() {
                    [](const O& o) { return o.num_samples % 2 == 0; })
           .Require({"sampling.n_sp", "sampling.delta_theta_deg"}, "N_SP/2 · Δθ must be <= 180°",
                    [](const O& o) {
-                     return (o.num_samples / 2) * o.angle_step <=
-                            std::numbers::pi + kSamplingAngleSlack;
+                     const int half = o.num_samples / 2;
+                     return half * o.angle_step <= std::numbers::pi + kSamplingAngleSlack;
                    })
           .Require({"sampling.theta_max_deg", "sampling.delta_theta_deg"},
                    "θ_max must be >= Δθ (a sample on each side of the motion direction)",

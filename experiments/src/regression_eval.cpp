@@ -25,7 +25,8 @@ constexpr double kCountSlack = 1e-9;
 SamplingOptions CirclesWithStep(const SamplingOptions& base, double step, double range) {
   SamplingOptions s = base;
   s.angle_step = step;
-  const double half_range = std::min((base.num_samples / 2) * base.angle_step, range);
+  const int half_count = base.num_samples / 2;
+  const double half_range = std::min(half_count * base.angle_step, range);
   s.num_samples = 2 * static_cast<int>(std::floor(half_range / step + kCountSlack));
   s.sector_half_angle = std::numbers::pi;  // the range is cut above, by the sample count
   return s;

@@ -428,7 +428,7 @@ StatusOr<SweepProgress> RunSweep(const std::vector<RunSpec>& runs, const RunFunc
   // Pass 1 claims without waiting; pass 2 waits for the claims other sweeps held (a run whose
   // holder died is then computed here), so a sweep returns only when every run has a record.
   for (const bool wait : {false, true}) {
-    const std::vector<const RunSpec*> pass = wait ? std::move(deferred) : todo;
+    const std::vector<const RunSpec*> pass = wait ? deferred : todo;
     deferred.clear();
     ForEachInPool(options.jobs, pass.size(), [&](size_t i) { return process(*pass[i], wait); });
     if (!first_error.ok()) return first_error;

@@ -52,9 +52,10 @@ struct HugePageAllocator {
       const std::uintptr_t aligned = (begin + kHugePageBytes - 1) & ~(kHugePageBytes - 1);
       if (aligned > begin) ::munmap(raw, aligned - begin);
       const std::uintptr_t end = begin + mapped, used_end = aligned + rounded;
-      if (end > used_end) ::munmap(reinterpret_cast<void*>(used_end), end - used_end);
-      ::madvise(reinterpret_cast<void*>(aligned), rounded, MADV_HUGEPAGE);  // a hint only
-      return reinterpret_cast<T*>(aligned);
+      // Aligning an mmap address needs integer arithmetic on it (performance-no-int-to-ptr).
+      if (end > used_end) ::munmap(reinterpret_cast<void*>(used_end), end - used_end);  // NOLINT(performance-no-int-to-ptr)
+      ::madvise(reinterpret_cast<void*>(aligned), rounded, MADV_HUGEPAGE);  // NOLINT(performance-no-int-to-ptr): a hint only
+      return reinterpret_cast<T*>(aligned);  // NOLINT(performance-no-int-to-ptr)
     }
 #endif
     return static_cast<T*>(::operator new(bytes));

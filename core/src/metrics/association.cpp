@@ -108,8 +108,13 @@ StatusOr<AssociatedTrajectories> AssociateTrajectories(const StampedTrajectory& 
         " (s)");
   }
   AssociatedTrajectories out;
-  out.ref_indices = est_longer ? std::move(short_indices) : std::move(long_indices);
-  out.est_indices = est_longer ? std::move(long_indices) : std::move(short_indices);
+  if (est_longer) {
+    out.ref_indices = std::move(short_indices);
+    out.est_indices = std::move(long_indices);
+  } else {
+    out.ref_indices = std::move(long_indices);
+    out.est_indices = std::move(short_indices);
+  }
   out.ref = ref.Subset(out.ref_indices);
   out.est = est.Subset(out.est_indices);
   out.max_possible_matches = short_traj.size();

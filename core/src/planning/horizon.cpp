@@ -82,7 +82,7 @@ Eigen::Vector3d HorizonVariable::Point(const double* x, PointJacobianMatrix* jac
   const double r = circle >= 0 ? radius : x[1];
   if (jacobian == nullptr) return step->Point(x[0], r);
   Eigen::Vector3d dtheta, dradius;
-  const Eigen::Vector3d p = step->Point(x[0], r, &dtheta, circle < 0 ? &dradius : nullptr);
+  Eigen::Vector3d p = step->Point(x[0], r, &dtheta, circle < 0 ? &dradius : nullptr);
   jacobian->resize(3, BlockSize());
   jacobian->col(0) = dtheta;
   if (circle < 0) jacobian->col(1) = dradius;

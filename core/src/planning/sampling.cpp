@@ -34,7 +34,8 @@ bool SamplingOptions::IsValid(std::string* error) const {
     return fail("sampling.sector_half_angle must be in [angle_step, pi] (got " +
                 std::to_string(sector_half_angle) + ")");
   }
-  const double full_grid = (num_samples / 2) * angle_step;  // before the sector cut
+  const int half_grid = num_samples / 2;  // samples each side before the sector cut
+  const double full_grid = half_grid * angle_step;
   if (full_grid > std::numbers::pi + kAngleSlack) {
     return fail("sampling: num_samples/2 * angle_step must be <= pi (got " +
                 std::to_string(full_grid) + ")");

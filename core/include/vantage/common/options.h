@@ -237,9 +237,9 @@ class OptionSchema {
 
   // A field of type double, an integer type, bool, a NamedEnum or std::string (any text).
   template <typename T>
-  OptionSchema& Add(OptionSpec spec, T S::*member) {
+  OptionSchema& Add(const OptionSpec& spec, T S::*member) {
     Field f;
-    f.spec = std::move(spec);
+    f.spec = spec;
     const OptionSpec sp = f.spec;
     if constexpr (std::is_same_v<T, bool>) {
       f.type = OptionType::kBool;
@@ -317,9 +317,10 @@ class OptionSchema {
   }
 
   // A string restricted to `allowed` (e.g. names an external library defines).
-  OptionSchema& AddChoice(OptionSpec spec, std::string S::*member, std::vector<std::string> allowed) {
+  OptionSchema& AddChoice(const OptionSpec& spec, std::string S::*member,
+                          const std::vector<std::string>& allowed) {
     Field f;
-    f.spec = std::move(spec);
+    f.spec = spec;
     f.type = OptionType::kString;
     std::string list;
     for (const std::string& a : allowed) f.choices += (f.choices.empty() ? "" : " | ") + a;

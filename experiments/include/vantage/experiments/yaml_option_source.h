@@ -161,13 +161,15 @@ class YamlOptionSource final : public OptionSource {
   }
 
  private:
-  struct Leaf {
+  // yaml-cpp's Node assignment is not noexcept (it may allocate); Leaf is only copied while
+  // flattening, under the loader's own error handling.
+  struct Leaf {  // NOLINT(bugprone-exception-escape)
     YAML::Node key;    // for the line of an unknown key
     YAML::Node value;  // scalar, list or null
   };
 
-  YamlOptionSource(YAML::Node node, std::string path, std::string source)
-      : node_(std::move(node)), path_(std::move(path)), source_(std::move(source)) {}
+  YamlOptionSource(const YAML::Node& node, std::string path, std::string source)
+      : node_(node), path_(std::move(path)), source_(std::move(source)) {}
 
   void Flatten(const YAML::Node& map, const std::string& prefix) {
     for (auto it = map.begin(); it != map.end(); ++it) {
@@ -210,7 +212,7 @@ inline Status ReadYamlNumber(const YAML::Node& n, const std::string& key, Option
     double value = 0.0;
   };
   spec.key = key;
-  const OptionSchema<Number> schema = OptionSchema<Number>().Add(std::move(spec), &Number::value);
+  const OptionSchema<Number> schema = OptionSchema<Number>().Add(spec, &Number::value);
   const std::map<std::string, std::string> values{
       {key, n.IsScalar() ? n.Scalar() : YamlFlowText(n)}};
   Number v{*out};

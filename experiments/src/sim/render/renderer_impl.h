@@ -125,7 +125,8 @@ struct Renderer::Impl {
 
   std::uint8_t Encode(float linear) const {
     const double x = std::clamp(static_cast<double>(linear), 0.0, 1.0);
-    return gamma[static_cast<std::size_t>(x * kGammaTable + 0.5)];
+    // x >= 0: truncating x·N + 0.5 rounds half up, bit for bit as the frames were rendered.
+    return gamma[static_cast<std::size_t>(x * kGammaTable + 0.5)];  // NOLINT(bugprone-incorrect-roundings)
   }
 };
 
