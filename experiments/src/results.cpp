@@ -1,5 +1,6 @@
 #include "vantage/experiments/results.h"
 
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "vantage/experiments/json_number.h"
 
@@ -115,7 +117,11 @@ Status WriteFileAtomically(const std::string& path, const std::string& text) {
     fs::create_directories(target.parent_path(), ec);
     if (ec) return Status::IoError(target.parent_path().string() + ": cannot create: " + ec.message());
   }
-  const fs::path tmp = target.string() + ".tmp";
+  // A temporary name of this writer's own: concurrent writers of one file (the sweep's
+  // config-<hash>.yaml, written by every Slurm array task) must not share it, or one renames
+  // the other's half-written file away ("cannot rename into place").
+  const fs::path tmp = target.string() + ".tmp." + std::to_string(::getpid()) + "." +
+                       std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) return Status::IoError(tmp.string() + ": cannot open for writing");

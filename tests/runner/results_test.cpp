@@ -7,6 +7,9 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <thread>
+#include <vector>
+#include <algorithm>
 
 #include "vantage/experiments/sweep.h"
 #include "vantage/experiments/table.h"
@@ -100,11 +103,42 @@ TEST(RunRecord, WriteIsAtomicAndReadBackSorted) {
   ASSERT_TRUE(WriteRunRecord(a, dir.string()).ok());
   ASSERT_TRUE(WriteRunRecord(b, dir.string()).ok());
   EXPECT_TRUE(RunRecordExists(dir.string(), "a"));
-  for (const auto& e : fs::directory_iterator(dir / "runs")) EXPECT_NE(e.path().extension(), ".tmp");
+  for (const auto& e : fs::directory_iterator(dir / "runs")) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
   StatusOr<std::vector<RunRecord>> all = ReadRunRecords({dir.string()});
   ASSERT_TRUE(all.ok());
   ASSERT_EQ(all->size(), 2u);
   EXPECT_EQ((*all)[0].run_id, "a");
+  fs::remove_all(dir);
+}
+
+// Every task of a Slurm array writes the sweep's config-<hash>.yaml: concurrent writers of one
+// file must all succeed and leave one writer's whole text (a shared temporary name made one
+// writer's rename fail with "cannot rename into place").
+TEST(WriteFileAtomically, ConcurrentWritersOfOneFileAllSucceed) {
+  const fs::path dir = TempDir("concurrent");
+  const std::string path = (dir / "config.yaml").string();
+  constexpr int kThreads = 8, kWrites = 200;
+  std::vector<std::string> texts;
+  for (int i = 0; i < kThreads; ++i) texts.push_back(std::string(4096, static_cast<char>('a' + i)));
+  std::vector<int> failures(kThreads, 0);
+  std::vector<std::thread> writers;
+  for (int i = 0; i < kThreads; ++i) {
+    writers.emplace_back([&, i] {
+      for (int k = 0; k < kWrites; ++k) {
+        if (!WriteFileAtomically(path, texts[static_cast<size_t>(i)]).ok()) ++failures[static_cast<size_t>(i)];
+      }
+    });
+  }
+  for (std::thread& w : writers) w.join();
+  for (int i = 0; i < kThreads; ++i) EXPECT_EQ(failures[static_cast<size_t>(i)], 0) << "writer " << i;
+  std::ifstream in(path, std::ios::binary);
+  const std::string final_text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(std::find(texts.begin(), texts.end(), final_text), texts.end());
+  for (const auto& e : fs::directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
   fs::remove_all(dir);
 }
 
