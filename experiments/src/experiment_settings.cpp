@@ -12,9 +12,6 @@ namespace internal {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-// Smallest voxel edge [m] a config may ask for: 5 cm voxels (8x finer than the paper's) peak at
-// ~140 MB in mapping_eval; 1 cm voxels took 10 GB within a minute (docs/configs.md, "Ranges").
-constexpr double kMinMapResolution = 0.05;
 
 // The keys whose members are derived (a rate from a period, focal lengths from fields of view,
 // one limit for both gimbal axes): read into these, then converted in ReadSettings.
@@ -223,24 +220,6 @@ const OptionSchema<SlamOptions>& SlamSchema() {
   return s;
 }
 
-const OptionSchema<InformationMapOptions>& MapSchema() {
-  using O = InformationMapOptions;
-  static const OptionSchema<FisherOptions> fisher =
-      OptionSchema<FisherOptions>()
-          .Add({.key = "map.criterion", .doc = "Fisher criterion: trace (T-opt, the paper), logdet, mineig"},
-               &FisherOptions::criterion)
-          .Add({.key = "map.block", .doc = "FIM block of the criterion: full (6x6, the paper) or position"},
-               &FisherOptions::block)
-          .Add({.key = "map.fisher", .doc = "Fisher computation: the paper's or the release's"},
-               &FisherOptions::computation);
-  static const OptionSchema<O> s =
-      OptionSchema<O>()
-          .Add({.key = "map.resolution", .unit = "m", .doc = "voxel edge length (Table I)",
-                .lo = kMinMapResolution, .hi = 100.0},
-               &O::resolution)
-          .Include(&O::fisher, fisher);
-  return s;
-}
 
 }  // namespace
 
@@ -269,7 +248,7 @@ StatusOr<Settings> ReadSettings(const Config& c, std::uint64_t seed) {
   s.sim.gimbal.yaw.max_rate = s.sim.gimbal.pitch.max_rate = limits.max_rate;
   s.sim.gimbal.yaw.max_accel = s.sim.gimbal.pitch.max_accel = limits.max_accel;
   VANTAGE_RETURN_IF_ERROR(SlamSchema().Read(c, &s.slam));
-  VANTAGE_RETURN_IF_ERROR(MapSchema().Read(c, &s.map));
+  VANTAGE_RETURN_IF_ERROR(InformationMapOptions::Schema().Read(c, &s.map));
 
   StatusOr<std::string> planner = c.GetChoice("planner.name", PlannerNames());
   if (!planner.ok()) return planner.status();
@@ -302,7 +281,7 @@ std::vector<OptionInfo> SettingsOptionInfo() {
   std::vector<OptionInfo> out;
   for (std::vector<OptionInfo> part :
        {ExperimentSchema().Describe(), SimulatorSchema().Describe(), CameraGeometrySchema().Describe(),
-        GimbalLimitsSchema().Describe(), SlamSchema().Describe(), MapSchema().Describe()}) {
+        GimbalLimitsSchema().Describe(), SlamSchema().Describe(), InformationMapOptions::Schema().Describe()}) {
     for (OptionInfo& i : part) out.push_back(std::move(i));
   }
   return out;

@@ -98,8 +98,8 @@ const OptionSchema<RegressionEvalOptions>& RegressionSchema() {
           .Add({.key = "polynomial.fit",
                 .doc = "qr (scaled Vandermonde, stable) or normal (Eq. 16 as written)"},
                &O::fit)
-          .Include(&O::sampling, SamplingSchema())
-          .Include(&O::gain, GainSchema());
+          .Include(&O::sampling, SamplingOptions::Schema())
+          .Include(&O::gain, GainOptions::Schema());
   return s;
 }
 

@@ -82,18 +82,11 @@ std::string RepeatedBlock(const CostGraph& graph) {
 }  // namespace
 
 bool CeresTrustRegionSolver::Options::IsValid(std::string* error) const {
-  if (max_iterations < 1) {
-    *error = "max_iterations must be >= 1";
-    return false;
-  }
-  if (!(function_tolerance >= 0.0) || !(gradient_tolerance >= 0.0) ||
-      !(parameter_tolerance >= 0.0)) {
-    *error = "function_tolerance, gradient_tolerance and parameter_tolerance must be >= 0";
-    return false;
-  }
+  if (!Schema().Check(*this, error)) return false;
+  // What only Ceres knows about combinations of its options.
   std::string ceres_error;
   if (!ToCeres(*this).IsValid(&ceres_error)) {
-    *error = "invalid Ceres configuration: " + ceres_error;
+    if (error != nullptr) *error = "invalid Ceres configuration: " + ceres_error;
     return false;
   }
   return true;

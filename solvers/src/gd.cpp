@@ -56,24 +56,7 @@ StepOutcome SearchStep(const GradientDescentSolver::Options& o,
 }  // namespace
 
 bool GradientDescentSolver::Options::IsValid(std::string* error) const {
-  auto fail = [error](std::string m) {
-    *error = std::move(m);
-    return false;
-  };
-  if (!(step > 0.0) || !std::isfinite(step)) return fail("step must be > 0 (got " + Sci(step) + ")");
-  if (max_iterations < 1) {
-    return fail("max_iterations must be >= 1 (got " + std::to_string(max_iterations) + ")");
-  }
-  if (!(gradient_tolerance >= 0.0)) return fail("gradient_tolerance must be >= 0");
-  if (!(function_tolerance >= 0.0)) return fail("function_tolerance must be >= 0");
-  if (!(armijo_c > 0.0 && armijo_c < 1.0)) return fail("armijo_c must be in (0, 1)");
-  if (!(backtrack_factor > 0.0 && backtrack_factor < 1.0)) {
-    return fail("backtrack_factor must be in (0, 1)");
-  }
-  if (max_backtracks < 1) return fail("max_backtracks must be >= 1");
-  if (!(step_growth >= 1.0) || !std::isfinite(step_growth)) return fail("step_growth must be >= 1");
-  if (!(max_step >= step) || !std::isfinite(max_step)) return fail("max_step must be >= step");
-  return true;
+  return Schema().Check(*this, error);
 }
 
 const OptionSchema<GradientDescentSolver::Options>& GradientDescentSolver::Options::Schema() {

@@ -138,31 +138,12 @@ TerminationType TerminationOf(nlopt_result result) {
 }  // namespace
 
 bool NloptSolver::Options::IsValid(std::string* error) const {
+  // `algorithm` is the registry name's (nlopt:<ALG>), not a key.
   if (!AlgorithmFromName(algorithm)) {
-    *error = "unknown NLopt algorithm '" + algorithm + "'";
+    if (error != nullptr) *error = "unknown NLopt algorithm '" + algorithm + "'";
     return false;
   }
-  if (!AlgorithmFromName(local_algorithm)) {
-    *error = "local_algorithm: unknown NLopt algorithm '" + local_algorithm + "'";
-    return false;
-  }
-  if (!(xtol_rel >= 0.0) || !(ftol_rel >= 0.0) || !(xtol_abs >= 0.0) || !(ftol_abs >= 0.0)) {
-    *error = "xtol_rel, ftol_rel, xtol_abs and ftol_abs must be >= 0";
-    return false;
-  }
-  if (max_evaluations < 1) {
-    *error = "max_evaluations must be >= 1";
-    return false;
-  }
-  if (!(max_time_seconds >= 0.0) || !(constraint_tolerance >= 0.0) || !(initial_step >= 0.0)) {
-    *error = "max_time_seconds, constraint_tolerance and initial_step must be >= 0";
-    return false;
-  }
-  if (vector_storage < 0) {
-    *error = "vector_storage must be >= 0";
-    return false;
-  }
-  return true;
+  return Schema().Check(*this, error);
 }
 
 const OptionSchema<NloptSolver::Options>& NloptSolver::Options::Schema() {

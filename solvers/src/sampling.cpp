@@ -74,31 +74,7 @@ void UpdateFromElites(const std::vector<const std::vector<double>*>& elites, dou
 }  // namespace
 
 bool SamplingSolver::Options::IsValid(std::string* error) const {
-  if (random_samples < 0 || cem_iterations < 0) {
-    *error = "random_samples and cem_iterations must be >= 0";
-    return false;
-  }
-  if (cem_samples < 2) {
-    *error = "cem_samples must be >= 2 (got " + std::to_string(cem_samples) + ")";
-    return false;
-  }
-  if (!(elite_fraction > 0.0 && elite_fraction <= 1.0)) {
-    *error = "elite_fraction must be in (0, 1]";
-    return false;
-  }
-  if (!(smoothing > 0.0 && smoothing <= 1.0)) {
-    *error = "smoothing must be in (0, 1]";
-    return false;
-  }
-  if (!(initial_sigma_fraction > 0.0) || !(radius > 0.0)) {
-    *error = "initial_sigma_fraction and radius must be > 0";
-    return false;
-  }
-  if (!(sigma_tolerance >= 0.0)) {
-    *error = "sigma_tolerance must be >= 0";
-    return false;
-  }
-  return true;
+  return Schema().Check(*this, error);
 }
 
 const OptionSchema<SamplingSolver::Options>& SamplingSolver::Options::Schema() {

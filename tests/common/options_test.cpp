@@ -281,5 +281,72 @@ TEST(OptionSchema, RequirementNamesItsKeysValuesAndWhereSet) {
   EXPECT_NEAR(h.limits.max, 10 * kDegToRad, 1e-15);
 }
 
+// Check(): a struct filled in C++ against the same declarations (what IsValid calls).
+TEST(OptionSchema, CheckValidatesMembersInTheKeysUnits) {
+  std::string error;
+  Outer o;
+  EXPECT_TRUE(Schema().Check(o, &error)) << error;  // the defaults, +inf limit included
+  o.steps = 0;
+  EXPECT_FALSE(Schema().Check(o, &error));
+  EXPECT_EQ(error, "key 'steps' = 0 is out of range [1, 100]");
+  o = {};
+  o.weight = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(Schema().Check(o, nullptr));  // a null error is allowed
+  EXPECT_FALSE(Schema().Check(o, &error));
+  EXPECT_EQ(error, "key 'weight' = nan must be finite");
+  o = {};
+  o.weight = std::numeric_limits<double>::infinity();  // no infinity_ok: rejected
+  EXPECT_FALSE(Schema().Check(o, &error));
+  // Scaled members are checked in the key's unit: 91° > 90°, while exactly π/2 is inside.
+  o = {};
+  o.inner.angle = 91.0 * kDegToRad;
+  EXPECT_FALSE(Schema().Check(o, &error));
+  EXPECT_EQ(error, "key 'in.angle_deg' = 91 is out of range [0, 90]");
+  o.inner.angle = std::numbers::pi / 2;
+  EXPECT_TRUE(Schema().Check(o, &error)) << error;
+  // A choice outside its list.
+  o = {};
+  o.name = "z";
+  EXPECT_FALSE(Schema().Check(o, &error));
+  EXPECT_EQ(error, "key 'name' = z is not one of: x, y");
+}
+
+TEST(OptionSchema, CheckAppliesRequirementsAndOpenBounds) {
+  std::string error;
+  Holder h;
+  h.limits.min = 0.5;
+  h.limits.max = 0.2;
+  EXPECT_FALSE(LimitsSchema().Check(h, &error));
+  EXPECT_EQ(error, "keys 'lim.min_deg' = 28.6478897565, 'lim.max_deg' = 11.4591559026: min <= max");
+  h = {};
+  h.limits.step = 0.0;  // (0, inf]: the open end takes no slack
+  EXPECT_FALSE(LimitsSchema().Check(h, &error));
+  EXPECT_EQ(error, "key 'lim.step' = 0 is out of range (0, inf]");
+}
+
+TEST(OptionSchema, IncludeWithAPrefixRenamesKeysAndRequirements) {
+  static const OptionSchema<Limits> bare =
+      OptionSchema<Limits>()
+          .Add({.key = "min", .doc = "lower"}, &Limits::min)
+          .Add({.key = "max", .doc = "upper"}, &Limits::max)
+          .Require({"min", "max"}, "min <= max", [](const Limits& l) { return l.min <= l.max; })
+          .Require({}, "step must be positive", [](const Limits& l) { return l.step > 0.0; });
+  static const OptionSchema<Holder> prefixed =
+      OptionSchema<Holder>().Include(&Holder::limits, bare, "planner.");
+  std::map<std::string, std::string> crossed = {{"planner.min", "3"}, {"planner.max", "1"}};
+  Holder h;
+  const Status st = prefixed.Read(MapOptionSource(crossed, "--set"), &h);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.message(), "--set: keys 'planner.min' = 3, 'planner.max' = 1: min <= max");
+  ASSERT_EQ(prefixed.Describe().size(), 2u);
+  EXPECT_EQ(prefixed.Describe()[0].key, "planner.min");
+  // A requirement without keys: its message is the rule.
+  Holder bad;
+  bad.limits.step = -1.0;
+  std::string error;
+  EXPECT_FALSE(prefixed.Check(bad, &error));
+  EXPECT_EQ(error, "step must be positive");
+}
+
 }  // namespace
 }  // namespace vantage

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace vantage {
@@ -40,7 +41,10 @@ TEST(SamplingOptions, SectorHalfAngleDropsTheSamplesOutsideIt) {
   EXPECT_NEAR(s.max_angle(), 80.0 * pi / 180.0, 1e-12);
   s.sector_half_angle = 0.1;  // < Δθ
   EXPECT_FALSE(s.IsValid(&error));
-  EXPECT_NE(error.find("sector_half_angle"), std::string::npos);
+  // The keys and values as a config writes them (degrees), from the schema's requirement.
+  EXPECT_NE(error.find("'sampling.theta_max_deg' = 5.72957795"), std::string::npos) << error;
+  EXPECT_NE(error.find("'sampling.delta_theta_deg' = 20"), std::string::npos) << error;
+  EXPECT_NE(error.find("θ_max must be >= Δθ"), std::string::npos) << error;
 }
 
 TEST(SamplingOptions, RejectsBadValues) {
@@ -48,14 +52,22 @@ TEST(SamplingOptions, RejectsBadValues) {
   SamplingOptions s;
   s.num_samples = 7;
   EXPECT_FALSE(s.IsValid(&error));
-  EXPECT_NE(error.find("num_samples"), std::string::npos);
+  EXPECT_NE(error.find("key 'sampling.n_sp' = 7: N_SP must be even"), std::string::npos) << error;
   s = {};
   s.angle_step = 0.5;  // 9 * 0.5 > pi
   EXPECT_FALSE(s.IsValid(&error));
+  EXPECT_NE(error.find("N_SP/2 · Δθ must be <= 180°"), std::string::npos) << error;
   s = {};
   s.min_radius = -1.0;
   EXPECT_FALSE(s.IsValid(&error));
-  EXPECT_NE(error.find("min_radius"), std::string::npos);
+  EXPECT_EQ(error, "key 'sampling.p_min' = -1 is out of range (0, inf]");
+  s = {};
+  s.radius_step = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(s.IsValid(&error));
+  EXPECT_EQ(error, "key 'sampling.delta_d' = nan must be finite");
+  s = {};
+  s.sector_half_angle = std::numbers::pi;  // 180° exactly, up to the degree conversion
+  EXPECT_TRUE(s.IsValid(&error)) << error;
 }
 
 // Eq. 10: the sample lies at distance r_i from the camera, at angle θ from the motion direction.

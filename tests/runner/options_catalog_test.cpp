@@ -64,10 +64,10 @@ TEST(OptionCatalog, YamlDefaultsEqualTheStructDefaults) {
   ASSERT_TRUE(c.ok()) << c.status().ToString();
   // polynomial.best_point_window: the struct searches the whole circle (∞); the YAML's 100
   // sample spacings is as much for any n_sp <= 100 (docs/configs.md).
-  EXPECT_EQ(DefaultsThatDiffer(IglovSchema(), *c),
+  EXPECT_EQ(DefaultsThatDiffer(IglovOptions::Schema(), *c),
             (std::set<std::string>{"polynomial.best_point_window"}));
-  EXPECT_TRUE(DefaultsThatDiffer(UsvSchema(), *c).empty());
-  EXPECT_TRUE(DefaultsThatDiffer(MstSchema(), *c).empty());
+  EXPECT_TRUE(DefaultsThatDiffer(UsvOptions::Schema(), *c).empty());
+  EXPECT_TRUE(DefaultsThatDiffer(MstOptions::Schema(), *c).empty());
   const PrefixedOptionSource gd(*c, std::string(kSolverOptionKeyPrefix) + SolverOptionPrefix("gd"));
   EXPECT_TRUE(DefaultsThatDiffer(GradientDescentSolver::Options::Schema(), gd).empty());
 }

@@ -21,31 +21,42 @@ Eigen::Matrix3d Hat(const Eigen::Vector3d& v) {
   return m;
 }
 
-bool PositiveFinite(double v) {
-  return std::isfinite(v) && v > 0.0;
-}
-
 }  // namespace
 
-bool FisherOptions::IsValid(std::string* error) const {
-  auto fail = [error](const char* field, double value) {
-    if (error != nullptr) {
-      std::ostringstream os;
-      os << "FisherOptions." << field << " must be finite and > 0 (got " << value << ")";
-      *error = os.str();
-    }
-    return false;
-  };
-  if (!PositiveFinite(bearing_sigma)) return fail("bearing_sigma", bearing_sigma);
-  if (!PositiveFinite(pixel_variance)) return fail("pixel_variance", pixel_variance);
-  if (!PositiveFinite(depth_noise_coeff)) return fail("depth_noise_coeff", depth_noise_coeff);
-  if (!PositiveFinite(focal_length_px)) return fail("focal_length_px", focal_length_px);
-  if (!PositiveFinite(min_distance)) return fail("min_distance", min_distance);
-  if (computation != FisherComputation::kPaper && model != MeasurementModel::kBearing) {
-    if (error != nullptr) *error = "FisherOptions.computation 'release*' is a bearing model";
-    return false;
-  }
-  return true;
+const OptionSchema<FisherOptions>& FisherOptions::Schema() {
+  using O = FisherOptions;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "map.criterion", .doc = "Fisher criterion: trace (T-opt, the paper), logdet, mineig"},
+               &O::criterion)
+          .Add({.key = "map.block", .doc = "FIM block of the criterion: full (6x6, the paper) or position"},
+               &O::block)
+          .Add({.key = "map.fisher", .doc = "Fisher computation: the paper's or the release's"},
+               &O::computation)
+          .Add({.key = "map.model", .doc = "measurement model: bearing (Eq. 2-4) or rgbd (Sec. V-B)"},
+               &O::model)
+          .Add({.key = "map.bearing_sigma", .doc = "bearing noise σ on the unit sphere (1: Q = I)",
+                .lo = 0.0, .lo_open = true},
+               &O::bearing_sigma)
+          .Add({.key = "map.pixel_variance", .unit = "px²", .doc = "rgbd: pixel noise variance δp²",
+                .lo = 0.0, .lo_open = true},
+               &O::pixel_variance)
+          .Add({.key = "map.depth_noise_coeff", .unit = "1/mm",
+                .doc = "rgbd: depth noise δz = coeff · z² (z in mm)", .lo = 0.0, .lo_open = true},
+               &O::depth_noise_coeff)
+          .Add({.key = "map.focal_length_px", .unit = "px", .doc = "rgbd: focal length of the model",
+                .lo = 0.0, .lo_open = true},
+               &O::focal_length_px)
+          .Add({.key = "map.min_distance", .unit = "m",
+                .doc = "points closer give no information (the 1/d² singularity)", .lo = 0.0,
+                .lo_open = true},
+               &O::min_distance)
+          .Require({"map.fisher", "map.model"}, "the release's Fisher computations are bearing models",
+                   [](const O& o) {
+                     return o.computation == FisherComputation::kPaper ||
+                            o.model == MeasurementModel::kBearing;
+                   });
+  return s;
 }
 
 Eigen::Matrix<double, 3, 6> BearingJacobian(const Eigen::Matrix3d& R_wc,

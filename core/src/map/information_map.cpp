@@ -16,16 +16,19 @@ std::string FormatPoint(const Eigen::Vector3d& p) {
 
 }  // namespace
 
-bool InformationMapOptions::IsValid(std::string* error) const {
-  if (!std::isfinite(resolution) || resolution <= 0.0) {
-    if (error != nullptr) {
-      std::ostringstream os;
-      os << "InformationMapOptions.resolution must be finite and > 0 (got " << resolution << ")";
-      *error = os.str();
-    }
-    return false;
-  }
-  return fisher.IsValid(error);
+const OptionSchema<InformationMapOptions>& InformationMapOptions::Schema() {
+  using O = InformationMapOptions;
+  // Smallest voxel edge [m]: 5 cm voxels (8x finer than the paper's) peak at ~140 MB in
+  // mapping_eval; 1 cm voxels took 10 GB within a minute (docs/configs.md, "Ranges").
+  constexpr double kMinMapResolution = 0.05;
+  constexpr double kMaxMapResolution = 100.0;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "map.resolution", .unit = "m", .doc = "voxel edge length (Table I)",
+                .lo = kMinMapResolution, .hi = kMaxMapResolution},
+               &O::resolution)
+          .Include(&O::fisher, FisherOptions::Schema());
+  return s;
 }
 
 StatusOr<InformationMap> InformationMap::Create(const InformationMapOptions& options) {

@@ -24,21 +24,29 @@ int CeilCell(double v, int n) {
 
 }  // namespace
 
-bool GainOptions::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& m) {
-    if (error != nullptr) *error = m;
-    return false;
-  };
-  if (!(neighborhood_radius >= 0.0) || !std::isfinite(neighborhood_radius)) {
-    return fail("gain.neighborhood_radius must be finite and >= 0");
-  }
-  if (!(motion_penalty >= 0.0) || !std::isfinite(motion_penalty)) {
-    return fail("gain.motion_penalty must be finite and >= 0");
-  }
-  if (!(surface_search_radius >= 0.0) || !std::isfinite(surface_search_radius)) {
-    return fail("gain.surface_search_radius must be finite and >= 0");
-  }
-  return true;
+const OptionSchema<GainOptions>& GainOptions::Schema() {
+  using O = GainOptions;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "gain.d_n", .unit = "m",
+                .doc = "neighbourhood radius d_n of Eq. 12 (not in the paper: 2 voxels)", .lo = 0.0},
+               &O::neighborhood_radius)
+          .Add({.key = "gain.motion_penalty",
+                .doc = "κ in λ_d = κ·(Σ I)/π (Eq. 11; κ = 1 is the paper's λ_d)", .lo = 0.0},
+               &O::motion_penalty)
+          .Add({.key = "gain.penalty",
+                .doc = "which I λ_d reads: the sample's S, the circle mean or the cycle's mean"},
+               &O::penalty_reading)
+          .Add({.key = "gain.normalization",
+                .doc = "gain normalisation: none or divide by the largest Σ I"},
+               &O::normalization)
+          .Add({.key = "gain.surface_search_radius", .unit = "m",
+                .doc = "radius searched for the surface below a sample point", .lo = 0.0},
+               &O::surface_search_radius)
+          .Add({.key = "gain.layer",
+                .doc = "map layer summed by the gain: I^F, I^D or I = I^D·I^F (Eq. 9; Fig. 7)"},
+               &O::layer);
+  return s;
 }
 
 void LocalInformation::MakeBox(const InformationMap& map, const Eigen::Vector3d& center,

@@ -13,20 +13,30 @@ constexpr double kParallelTolerance = 1e-12;
 
 }  // namespace
 
-bool GimbalOptions::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& m) {
-    if (error != nullptr) *error = m;
-    return false;
-  };
-  if (!mount_offset.allFinite()) return fail("gimbal.mount_offset must be finite");
-  if (!(min_yaw <= max_yaw) || min_yaw < -std::numbers::pi || max_yaw > std::numbers::pi) {
-    return fail("gimbal yaw limits must satisfy -pi <= min_yaw <= max_yaw <= pi");
-  }
-  if (!(min_pitch <= max_pitch) || min_pitch < -0.5 * std::numbers::pi ||
-      max_pitch > 0.5 * std::numbers::pi) {
-    return fail("gimbal pitch limits must satisfy -pi/2 <= min_pitch <= max_pitch <= pi/2");
-  }
-  return true;
+const OptionSchema<GimbalOptions>& GimbalOptions::Schema() {
+  using O = GimbalOptions;
+  constexpr double kDegToRad = std::numbers::pi / 180.0;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "min_yaw_deg", .unit = "deg", .doc = "planner's lower yaw limit",
+                .lo = -180.0, .hi = 180.0, .scale = kDegToRad},
+               &O::min_yaw)
+          .Add({.key = "max_yaw_deg", .unit = "deg", .doc = "planner's upper yaw limit",
+                .lo = -180.0, .hi = 180.0, .scale = kDegToRad},
+               &O::max_yaw)
+          .Add({.key = "min_pitch_deg", .unit = "deg", .doc = "planner's lower pitch limit",
+                .lo = -90.0, .hi = 90.0, .scale = kDegToRad},
+               &O::min_pitch)
+          .Add({.key = "max_pitch_deg", .unit = "deg", .doc = "planner's upper pitch limit",
+                .lo = -90.0, .hi = 90.0, .scale = kDegToRad},
+               &O::max_pitch)
+          .Require({"min_yaw_deg", "max_yaw_deg"}, "min must be <= max",
+                   [](const O& o) { return o.min_yaw <= o.max_yaw; })
+          .Require({"min_pitch_deg", "max_pitch_deg"}, "min must be <= max",
+                   [](const O& o) { return o.min_pitch <= o.max_pitch; })
+          .Require({}, "the gimbal mount_offset must be finite",
+                   [](const O& o) { return o.mount_offset.allFinite(); });
+  return s;
 }
 
 Eigen::Vector3d GimbalKinematics::CenterInWorld(const Eigen::Isometry3d& base_pose) const {

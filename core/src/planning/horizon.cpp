@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 
 namespace vantage {
 
@@ -24,25 +25,42 @@ double SmoothWeight(const HorizonOptions& o) {
 
 }  // namespace
 
-bool HorizonOptions::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& m) {
-    if (error != nullptr) *error = m;
-    return false;
-  };
-  if (horizon_length < 1) {
-    return fail("horizon.horizon_length must be >= 1 (got " + std::to_string(horizon_length) + ")");
-  }
-  if (!(lambda_info >= 0.0) || !std::isfinite(lambda_info)) {
-    return fail("horizon.lambda_info must be finite and >= 0");
-  }
-  if (!(lambda_smo >= 0.0) || !std::isfinite(lambda_smo)) {
-    return fail("horizon.lambda_smo must be finite and >= 0");
-  }
-  if (!(max_angle_change > 0.0)) return fail("horizon.max_angle_change must be > 0");
-  if (!(sample_spacing > 0.0) || !std::isfinite(sample_spacing)) {
-    return fail("horizon.sample_spacing must be finite and > 0");
-  }
-  return true;
+const OptionSchema<HorizonOptions>& HorizonOptions::Schema() {
+  using O = HorizonOptions;
+  constexpr double kDegToRad = std::numbers::pi / 180.0;
+  // Horizon length L: the paper's is 6; the problem grows with L (3000 steps took 2.1 GB);
+  // 100 steps at 5 Hz look 20 s ahead.
+  constexpr int kMaxHorizon = 100;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "horizon.length", .doc = "receding-horizon steps L (Table I)", .lo = 1,
+                .hi = kMaxHorizon},
+               &O::horizon_length)
+          .Add({.key = "horizon.lambda_info",
+                .doc = "weight of the information term λ_info (Table I)", .lo = 0.0},
+               &O::lambda_info)
+          .Add({.key = "horizon.lambda_smo",
+                .doc = "weight of the smoothness term λ_smo (Table I)", .lo = 0.0},
+               &O::lambda_smo)
+          .Add({.key = "horizon.variables",
+                .doc = "angle (on the fixed circle) or angle-radius (interpolated circles)"},
+               &O::variables)
+          .Add({.key = "horizon.objective",
+                .doc = "raw (Eq. 20 as written) or normalized (info/F_ref, smoothness/s²)"},
+               &O::objective)
+          .Add({.key = "horizon.constrain_gimbal",
+                .doc = "add gimbal yaw/pitch limit constraints to the horizon problem"},
+               &O::constrain_gimbal)
+          .Add({.key = "horizon.max_angle_change_deg", .unit = "deg",
+                .doc = "max change of a point's angle per step; 0 = unlimited", .lo = 0.0,
+                .hi = 360.0, .scale = kDegToRad, .zero_is_unlimited = true},
+               &O::max_angle_change)
+          .Require({"horizon.max_angle_change_deg"},
+                   "a member of 0 rad would allow no change (unlimited is +inf, written 0)",
+                   [](const O& o) { return o.max_angle_change > 0.0; })
+          .Require({}, "HorizonOptions::sample_spacing must be finite and > 0",
+                   [](const O& o) { return o.sample_spacing > 0.0 && std::isfinite(o.sample_spacing); });
+  return s;
 }
 
 // ---- StepGainModel ----------------------------------------------------------------------------

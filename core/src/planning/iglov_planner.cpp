@@ -224,24 +224,31 @@ class IglovPlanner final : public Planner {
 
 }  // namespace
 
+const OptionSchema<IglovOptions>& IglovOptions::Schema() {
+  using O = IglovOptions;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "planner.preset",
+                .doc = "iglov: paper (Sec. IV as written) or the authors' code (docs/planning.md)"},
+               &O::preset)
+          .Include(&O::common, PlannerCommonOptions::Schema())
+          .Include(&O::polynomial, PolynomialFitOptions::Schema())
+          .Include(&O::best_point, BestPointOptions::Schema())
+          .Include(&O::horizon, HorizonOptions::Schema())
+          .Include(&O::release, ReleaseOptions::Schema())
+          .Require({"polynomial.degree", "sampling.n_sp", "sampling.theta_max_deg"},
+                   "a degree-n fit needs >= n + 1 samples per circle (N_SP + 1 within ±θ_max)",
+                   [](const O& o) {
+                     return o.common.sampling.points_per_circle() >= o.polynomial.degree + 1;
+                   });
+  return s;
+}
+
 StatusOr<std::unique_ptr<Planner>> CreateIglovPlanner(const IglovOptions& o,
                                                       std::unique_ptr<Solver> solver) {
   std::string error;
-  if (!o.common.IsValid(&error) || !o.polynomial.IsValid(&error) || !o.best_point.IsValid(&error) ||
-      !o.horizon.IsValid(&error)) {
-    return Status::InvalidArgument(error);
-  }
-  if (o.common.sampling.points_per_circle() < o.polynomial.degree + 1) {
-    return Status::InvalidArgument("iglov: polynomial degree " +
-                                   std::to_string(o.polynomial.degree) +
-                                   " needs >= " + std::to_string(o.polynomial.degree + 1) +
-                                   " samples per circle (num_samples + 1 = " +
-                                   std::to_string(o.common.sampling.points_per_circle()) + ")");
-  }
-  if (o.preset != IglovPreset::kPaper) {
-    if (!o.release.IsValid(&error)) return Status::InvalidArgument(error);
-    return std::unique_ptr<Planner>(MakeIglovReleasePlanner(o));
-  }
+  if (!o.IsValid(&error)) return Status::InvalidArgument(error);
+  if (o.preset != IglovPreset::kPaper) return std::unique_ptr<Planner>(MakeIglovReleasePlanner(o));
   if (solver == nullptr) return Status::InvalidArgument("iglov: null solver");
   // Checked once here rather than failing (and falling back) in every planning cycle.
   const bool constrained = o.horizon.constrain_gimbal || std::isfinite(o.horizon.max_angle_change);

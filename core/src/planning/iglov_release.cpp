@@ -8,33 +8,83 @@
 
 namespace vantage {
 
-bool ReleaseOptions::IsValid(std::string* error) const {
-  auto fail = [error](const char* m) {
-    if (error != nullptr) *error = m;
-    return false;
-  };
-  if (num_lines < 1) return fail("release.num_lines must be >= 1");
-  if (!(line_start > 0.0) || !(line_step > 0.0) || !(lateral_step > 0.0)) {
-    return fail("release distances must be > 0");
-  }
-  if (lateral_half_count < 1) return fail("release.lateral_half_count must be >= 1");
-  if (column_above < 0 || column_below < 0) return fail("release column extents must be >= 0");
-  if (!(min_information >= 0.0) || !(line_gain_sum > 0.0) || !(min_line_sum >= 0.0)) {
-    return fail("release gain thresholds must be >= 0 (line_gain_sum > 0)");
-  }
-  if (!(best_sample_penalty >= 0.0)) return fail("release.best_sample_penalty must be >= 0");
-  if (degree < 1 || degree + 1 > 2 * lateral_half_count + 1) {
-    return fail("release.degree must be in [1, 2·lateral_half_count]");
-  }
-  if (!(w_info >= 0.0) || !(w_smooth >= 0.0) || !(smooth_gradient >= 0.0)) {
-    return fail("release weights must be >= 0");
-  }
-  if (iterations < 0 || warmup_cycles < 0) return fail("release iteration counts must be >= 0");
-  if (predict_steps < 1 || step_window < 1 || predict_steps + step_window - 1 > num_lines) {
-    return fail("release: predict_steps + step_window - 1 must be <= num_lines (both >= 1)");
-  }
-  if (!(index_clamp > 0.0)) return fail("release.index_clamp must be > 0");
-  return true;
+const OptionSchema<ReleaseOptions>& ReleaseOptions::Schema() {
+  using O = ReleaseOptions;
+  // Bounds of the counts that size an allocation, as the paper preset's (sampling.n_ap,
+  // sampling.n_sp, polynomial.degree, polynomial.best_point_max_iterations).
+  constexpr int kMaxLines = 100;
+  constexpr int kMaxLateralHalfCount = 500;
+  constexpr int kMaxColumnVoxels = 100;
+  constexpr int kMaxDegree = 30;
+  constexpr int kMaxIterations = 100000;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "release.num_lines", .doc = "sample lines ahead (Anchor_size)", .lo = 1,
+                .hi = kMaxLines},
+               &O::num_lines)
+          .Add({.key = "release.line_start", .unit = "m",
+                .doc = "distance of the first line (Trajector_Grow_Start)", .lo = 0.0,
+                .lo_open = true},
+               &O::line_start)
+          .Add({.key = "release.line_step", .unit = "m",
+                .doc = "distance between lines (Anchor_step_size)", .lo = 0.0, .lo_open = true},
+               &O::line_step)
+          .Add({.key = "release.lateral_half_count",
+                .doc = "samples each side of a line (Horizon_search_range)", .lo = 1,
+                .hi = kMaxLateralHalfCount},
+               &O::lateral_half_count)
+          .Add({.key = "release.lateral_step", .unit = "m",
+                .doc = "spacing of a line's samples (Octomap_Resolution_)", .lo = 0.0,
+                .lo_open = true},
+               &O::lateral_step)
+          .Add({.key = "release.column_above", .doc = "voxels summed above a sample", .lo = 0,
+                .hi = kMaxColumnVoxels},
+               &O::column_above)
+          .Add({.key = "release.column_below", .doc = "voxels summed below a sample", .lo = 0,
+                .hi = kMaxColumnVoxels},
+               &O::column_below)
+          .Add({.key = "release.min_information", .doc = "S threshold of a sample", .lo = 0.0},
+               &O::min_information)
+          .Add({.key = "release.line_gain_sum", .doc = "per-line scaling target of Σ g",
+                .lo = 0.0, .lo_open = true},
+               &O::line_gain_sum)
+          .Add({.key = "release.min_line_sum", .doc = "no scaling below this |Σ g|", .lo = 0.0},
+               &O::min_line_sum)
+          .Add({.key = "release.best_sample_penalty",
+                .doc = "penalty per lateral index (0.6/Horizon_search_range)", .lo = 0.0},
+               &O::best_sample_penalty)
+          .Add({.key = "release.degree", .doc = "polynomial order per line (poly_order)", .lo = 1,
+                .hi = kMaxDegree},
+               &O::degree)
+          .Add({.key = "release.w_info", .doc = "information weight (wInfo_gradient_)", .lo = 0.0},
+               &O::w_info)
+          .Add({.key = "release.w_smooth", .doc = "smoothness weight (wSmoothness_)", .lo = 0.0},
+               &O::w_smooth)
+          .Add({.key = "release.smooth_gradient", .doc = "the Eq. 25 factor (the release: 4)",
+                .lo = 0.0},
+               &O::smooth_gradient)
+          .Add({.key = "release.iterations", .doc = "refinement iterations (max_iterator_)",
+                .lo = 0, .hi = kMaxIterations},
+               &O::iterations)
+          .Add({.key = "release.predict_steps", .doc = "horizon positions (Predict_step)", .lo = 1,
+                .hi = kMaxLines},
+               &O::predict_steps)
+          .Add({.key = "release.step_window", .doc = "lines per position (N_ap)", .lo = 1,
+                .hi = kMaxLines},
+               &O::step_window)
+          .Add({.key = "release.index_clamp", .doc = "clamp of the lateral index",
+                .lo = 0.0, .lo_open = true},
+               &O::index_clamp)
+          .Add({.key = "release.warmup_cycles", .doc = "cycles before the refinement starts",
+                .lo = 0},
+               &O::warmup_cycles)
+          .Require({"release.degree", "release.lateral_half_count"},
+                   "a degree-n fit needs n + 1 <= 2·lateral_half_count + 1 samples per line",
+                   [](const O& o) { return o.degree + 1 <= 2 * o.lateral_half_count + 1; })
+          .Require({"release.predict_steps", "release.step_window", "release.num_lines"},
+                   "predict_steps + step_window − 1 must be <= num_lines",
+                   [](const O& o) { return o.predict_steps + o.step_window - 1 <= o.num_lines; });
+  return s;
 }
 
 std::vector<Eigen::Vector3d> ReleaseSamplePoints(const ReleaseOptions& o,

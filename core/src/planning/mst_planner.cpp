@@ -66,10 +66,24 @@ class MstPlanner final : public Planner {
 
 }  // namespace
 
+const OptionSchema<MstOptions>& MstOptions::Schema() {
+  using O = MstOptions;
+  // MST landing points per cycle (the paper: 500).
+  constexpr int kMaxMstSamples = 100000;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Include(&O::common, PlannerCommonOptions::Schema())
+          .Add({.key = "mst.num_samples", .doc = "random landing points per cycle (Sec. V-C)",
+                .lo = 1, .hi = kMaxMstSamples},
+               &O::num_samples)
+          .Add({.key = "mst.max_distance", .unit = "m", .doc = "sampling radius (Sec. V-C)",
+                .lo = 0.0, .lo_open = true},
+               &O::max_distance);
+  return s;
+}
+
 StatusOr<std::unique_ptr<Planner>> CreateMstPlanner(const MstOptions& o) {
-  if (o.num_samples < 1) return Status::InvalidArgument("mst.num_samples must be >= 1");
-  if (!(o.max_distance > 0.0)) return Status::InvalidArgument("mst.max_distance must be > 0");
-  return Make<MstPlanner>(o, o.common);
+  return Make<MstPlanner>(o);
 }
 
 }  // namespace vantage

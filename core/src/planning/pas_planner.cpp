@@ -38,8 +38,14 @@ class PasPlanner final : public Planner {
 
 }  // namespace
 
+const OptionSchema<PasOptions>& PasOptions::Schema() {
+  static const OptionSchema<PasOptions> s =
+      OptionSchema<PasOptions>().Include(&PasOptions::common, PlannerCommonOptions::Schema());
+  return s;
+}
+
 StatusOr<std::unique_ptr<Planner>> CreatePasPlanner(const PasOptions& o) {
-  return Make<PasPlanner>(o, o.common);
+  return Make<PasPlanner>(o);
 }
 
 }  // namespace vantage

@@ -138,17 +138,23 @@ Eigen::Vector3d FixedViewLandingPoint(const PlanningInput& in, const GimbalKinem
 
 }  // namespace planner_detail
 
-bool PlannerCommonOptions::IsValid(std::string* error) const {
-  if (!sampling.IsValid(error) || !gain.IsValid(error) || !gimbal.IsValid(error)) return false;
-  if (!(fallback_distance > 0.0) || !std::isfinite(fallback_distance)) {
-    if (error != nullptr) *error = "fallback_distance must be > 0";
-    return false;
-  }
-  if (!(prediction_time_step > 0.0) || !std::isfinite(prediction_time_step)) {
-    if (error != nullptr) *error = "prediction_time_step must be > 0";
-    return false;
-  }
-  return true;
+const OptionSchema<PlannerCommonOptions>& PlannerCommonOptions::Schema() {
+  using O = PlannerCommonOptions;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Include(&O::sampling, SamplingOptions::Schema())
+          .Include(&O::gain, GainOptions::Schema())
+          // The planner's joint limits (the simulated gimbal's come from the world file).
+          .Include(&O::gimbal, GimbalOptions::Schema(), "planner.")
+          .Add({.key = "planner.fallback_distance", .unit = "m",
+                .doc = "distance of the fallback (and PAS/USV) landing point from the camera",
+                .lo = 0.0, .lo_open = true},
+               &O::fallback_distance)
+          .Add({.key = "planner.prediction_time_step", .unit = "s",
+                .doc = "time step of the constant-velocity prediction (without future positions)",
+                .lo = 0.0, .lo_open = true},
+               &O::prediction_time_step);
+  return s;
 }
 
 double FixedViewPitch(const PlannerCommonOptions& options) {

@@ -48,11 +48,11 @@ PlanResult MotionDirectionFallback(const Step& now, const LocalInformation& loca
 Eigen::Vector3d FixedViewLandingPoint(const PlanningInput& in, const GimbalKinematics& g,
                                       double yaw, double pitch, double distance);
 
-// The planner P after checking the common options.
+// The planner P after checking its options against their declarations (O::Schema()).
 template <typename P, typename O>
-StatusOr<std::unique_ptr<Planner>> Make(const O& o, const PlannerCommonOptions& c) {
+StatusOr<std::unique_ptr<Planner>> Make(const O& o) {
   std::string error;
-  if (!c.IsValid(&error)) return Status::InvalidArgument(error);
+  if (!o.IsValid(&error)) return Status::InvalidArgument(error);
   return std::unique_ptr<Planner>(std::make_unique<P>(o));
 }
 

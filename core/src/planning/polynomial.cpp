@@ -19,27 +19,50 @@ constexpr double kStepGrow = 2.0;
 
 }  // namespace
 
-bool PolynomialFitOptions::IsValid(std::string* error) const {
-  if (degree < 0) {
-    if (error != nullptr)
-      *error = "polynomial.degree must be >= 0 (got " + std::to_string(degree) + ")";
-    return false;
-  }
-  return true;
+const OptionSchema<PolynomialFitOptions>& PolynomialFitOptions::Schema() {
+  using O = PolynomialFitOptions;
+  // The paper compares n = 2..8; 30 bounds the Vandermonde system a value can ask for.
+  constexpr int kMaxDegree = 30;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "polynomial.degree", .doc = "polynomial degree n per circle (Table I)",
+                .lo = 1, .hi = kMaxDegree},
+               &O::degree)
+          .Add({.key = "polynomial.fit",
+                .doc = "qr (scaled Vandermonde, stable) or normal (Eq. 16 as written)"},
+               &O::method);
+  return s;
 }
 
-bool BestPointOptions::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& m) {
-    if (error != nullptr) *error = m;
-    return false;
-  };
-  if (!(initial_step > 0.0) || !std::isfinite(initial_step)) {
-    return fail("best_point.initial_step must be > 0");
-  }
-  if (max_iterations < 0) return fail("best_point.max_iterations must be >= 0");
-  if (!(step_tolerance > 0.0)) return fail("best_point.step_tolerance must be > 0");
-  if (!(search_half_width >= 0.0)) return fail("best_point.search_half_width must be >= 0");
-  return true;
+const OptionSchema<BestPointOptions>& BestPointOptions::Schema() {
+  using O = BestPointOptions;
+  // Gradient-ascent iterations a value can ask for per circle.
+  constexpr int kMaxBestPointIterations = 100000;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "polynomial.best_point",
+                .doc = "gradient (the paper: ascent from the best sample) or exact roots"},
+               &O::method)
+          .Add({.key = "polynomial.best_point_window", .unit = "Δθ",
+                .doc = "search ± this many sample spacings around each circle's best sample",
+                .lo = 0.0, .infinity_ok = true},
+               &O::search_half_width)
+          .Add({.key = "polynomial.best_circle",
+                .doc = "circle of the largest fitted value (the paper) or of the best sample"},
+               &O::circle)
+          .Add({.key = "polynomial.best_point_initial_step", .unit = "rad",
+                .doc = "gradient ascent: first trial step (doubles on success, halves on failure)",
+                .lo = 0.0, .lo_open = true},
+               &O::initial_step)
+          .Add({.key = "polynomial.best_point_max_iterations",
+                .doc = "gradient ascent: iterations per circle", .lo = 0,
+                .hi = kMaxBestPointIterations},
+               &O::max_iterations)
+          .Add({.key = "polynomial.best_point_step_tolerance", .unit = "rad",
+                .doc = "gradient ascent: stop when the accepted step is shorter", .lo = 0.0,
+                .lo_open = true},
+               &O::step_tolerance);
+  return s;
 }
 
 Polynomial1d::Polynomial1d(std::vector<double> coefficients, double center, double scale)

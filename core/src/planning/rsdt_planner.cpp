@@ -46,8 +46,14 @@ class RsdtPlanner final : public Planner {
 
 }  // namespace
 
+const OptionSchema<RsdtOptions>& RsdtOptions::Schema() {
+  static const OptionSchema<RsdtOptions> s =
+      OptionSchema<RsdtOptions>().Include(&RsdtOptions::common, PlannerCommonOptions::Schema());
+  return s;
+}
+
 StatusOr<std::unique_ptr<Planner>> CreateRsdtPlanner(const RsdtOptions& o) {
-  return Make<RsdtPlanner>(o, o.common);
+  return Make<RsdtPlanner>(o);
 }
 
 }  // namespace vantage

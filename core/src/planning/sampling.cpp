@@ -6,41 +6,56 @@
 
 namespace vantage {
 
-bool SamplingOptions::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& m) {
-    if (error != nullptr) *error = m;
-    return false;
-  };
-  if (!(min_radius > 0.0) || !std::isfinite(min_radius)) {
-    return fail("sampling.min_radius must be > 0 (got " + std::to_string(min_radius) + ")");
-  }
-  if (!(radius_step > 0.0) || !std::isfinite(radius_step)) {
-    return fail("sampling.radius_step must be > 0 (got " + std::to_string(radius_step) + ")");
-  }
-  if (num_anchor_points < 0) {
-    return fail("sampling.num_anchor_points must be >= 0 (got " +
-                std::to_string(num_anchor_points) + ")");
-  }
-  if (num_samples < 2 || num_samples % 2 != 0) {
-    return fail("sampling.num_samples must be even and >= 2 (got " + std::to_string(num_samples) +
-                ")");
-  }
-  if (!(angle_step > 0.0) || !std::isfinite(angle_step)) {
-    return fail("sampling.angle_step must be > 0 (got " + std::to_string(angle_step) + ")");
-  }
-  constexpr double kAngleSlack = kSamplingAngleSlack;
-  if (!(sector_half_angle >= angle_step * (1.0 - kAngleSlack)) ||
-      !(sector_half_angle <= std::numbers::pi + kAngleSlack)) {
-    return fail("sampling.sector_half_angle must be in [angle_step, pi] (got " +
-                std::to_string(sector_half_angle) + ")");
-  }
-  const int half_grid = num_samples / 2;  // samples each side before the sector cut
-  const double full_grid = half_grid * angle_step;
-  if (full_grid > std::numbers::pi + kAngleSlack) {
-    return fail("sampling: num_samples/2 * angle_step must be <= pi (got " +
-                std::to_string(full_grid) + ")");
-  }
-  return true;
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+// Bounds of the counts that size an allocation, so that no value can exhaust memory
+// (`vantage plan --set` reaches the planners directly; issue 16 item 3).
+// Circles i = 0..N_AP: 100 circles of 0.4 m reach 40 m, four times the sensor range.
+constexpr int kMaxAnchorPoints = 100;
+// Samples per circle N_SP (N_SP + 1 points): 1000 is a 0.36° spacing.
+constexpr int kMaxSamplesPerCircle = 1000;
+
+}  // namespace
+
+const OptionSchema<SamplingOptions>& SamplingOptions::Schema() {
+  using O = SamplingOptions;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "sampling.p_min", .unit = "m",
+                .doc = "radius of the innermost sample circle P_min (Table I)", .lo = 0.0,
+                .lo_open = true},
+               &O::min_radius)
+          .Add({.key = "sampling.delta_d", .unit = "m",
+                .doc = "radial distance between circles Δd (Table I)", .lo = 0.0, .lo_open = true},
+               &O::radius_step)
+          .Add({.key = "sampling.n_ap", .doc = "anchor points N_AP: circles i = 0..N_AP (Table I)",
+                .lo = 0, .hi = kMaxAnchorPoints},
+               &O::num_anchor_points)
+          .Add({.key = "sampling.n_sp", .doc = "samples per circle N_SP (N_SP+1 points) (Table I)",
+                .lo = 2, .hi = kMaxSamplesPerCircle},
+               &O::num_samples)
+          .Add({.key = "sampling.delta_theta_deg", .unit = "deg",
+                .doc = "angle between samples Δθ (Table I)", .lo = 0.0, .hi = 180.0,
+                .scale = kDegToRad, .lo_open = true},
+               &O::angle_step)
+          .Add({.key = "sampling.theta_max_deg", .unit = "deg",
+                .doc = "half-angle θ_max of the sampled sector (the paper: 180; ablation)",
+                .lo = 0.0, .hi = 180.0, .scale = kDegToRad},
+               &O::sector_half_angle)
+          .Require({"sampling.n_sp"}, "N_SP must be even (samples symmetric about the motion)",
+                   [](const O& o) { return o.num_samples % 2 == 0; })
+          .Require({"sampling.n_sp", "sampling.delta_theta_deg"}, "N_SP/2 · Δθ must be <= 180°",
+                   [](const O& o) {
+                     const int half = o.num_samples / 2;
+                     return half * o.angle_step <= std::numbers::pi + kSamplingAngleSlack;
+                   })
+          .Require({"sampling.theta_max_deg", "sampling.delta_theta_deg"},
+                   "θ_max must be >= Δθ (a sample on each side of the motion direction)",
+                   [](const O& o) {
+                     return o.sector_half_angle >= o.angle_step * (1.0 - kSamplingAngleSlack);
+                   });
+  return s;
 }
 
 int SamplingOptions::half_count() const {

@@ -75,14 +75,33 @@ class UsvPlanner final : public Planner {
 
 }  // namespace
 
+const OptionSchema<UsvOptions>& UsvOptions::Schema() {
+  using O = UsvOptions;
+  constexpr double kDegToRad = std::numbers::pi / 180.0;
+  // USV yaws: 3600 is a 0.1° spacing.
+  constexpr int kMaxUsvYaws = 3600;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Include(&O::common, PlannerCommonOptions::Schema())
+          .Add({.key = "usv.num_yaws", .doc = "yaws sampled uniformly in [-π, π) (Sec. V-C)",
+                .lo = 1, .hi = kMaxUsvYaws},
+               &O::num_yaws)
+          .Add({.key = "usv.horizontal_fov_deg", .unit = "deg",
+                .doc = "horizontal field of view USV scores (Table I)", .lo = 0.0, .hi = 180.0,
+                .scale = kDegToRad, .lo_open = true, .hi_open = true},
+               &O::horizontal_fov)
+          .Add({.key = "usv.vertical_fov_deg", .unit = "deg",
+                .doc = "vertical field of view USV scores (Table I)", .lo = 0.0, .hi = 180.0,
+                .scale = kDegToRad, .lo_open = true, .hi_open = true},
+               &O::vertical_fov)
+          .Add({.key = "usv.max_range", .unit = "m", .doc = "range USV scores (Table I)",
+                .lo = 0.0, .lo_open = true},
+               &O::max_range);
+  return s;
+}
+
 StatusOr<std::unique_ptr<Planner>> CreateUsvPlanner(const UsvOptions& o) {
-  if (o.num_yaws < 1) return Status::InvalidArgument("usv.num_yaws must be >= 1");
-  if (!(o.horizontal_fov > 0.0 && o.horizontal_fov < std::numbers::pi) ||
-      !(o.vertical_fov > 0.0 && o.vertical_fov < std::numbers::pi)) {
-    return Status::InvalidArgument("usv field of view must be in (0, pi)");
-  }
-  if (!(o.max_range > 0.0)) return Status::InvalidArgument("usv.max_range must be > 0");
-  return Make<UsvPlanner>(o, o.common);
+  return Make<UsvPlanner>(o);
 }
 
 }  // namespace vantage

@@ -8,8 +8,10 @@
 //      configs/sim2.yaml:14: key 'horizon.length': 101 is out of range [1, 100]
 //  * the generated reference docs/configs.md (Describe(): type, default, range, unit, doc).
 // A key the source does not have leaves the member at its default. Enum members are read
-// through their name table (vantage/common/enum_names.h). Cross-field checks stay in the
-// struct's IsValid(std::string*).
+// through their name table (vantage/common/enum_names.h). Checks across fields are declared
+// with Require(). The same declarations check a struct filled in C++ (Check(), which the
+// structs' IsValid(std::string*) call), with messages that name the keys:
+//   key 'horizon.length' = 0 is out of range [1, 100]
 //
 // Usage:
 //   struct MyOptions { double weight = 0.5; int steps = 10; Fruit fruit = Fruit::kApple; };
@@ -24,7 +26,11 @@
 //   MapOptionSource src({{"my.steps", "20"}}, "--option");
 //   VANTAGE_RETURN_IF_ERROR(MySchema().Read(src, &o));
 //   VANTAGE_RETURN_IF_ERROR(src.CheckAllUsed());   // rejects keys no field declares
+//   std::string error;
+//   o.steps = 0;
+//   MySchema().Check(o, &error);   // false: "key 'my.steps' = 0 is out of range [1, 100]"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -137,6 +143,8 @@ struct OptionSpec {
   // Open ends exclude the bound: lo = 0 with lo_open accepts any positive value ("(0, inf]").
   bool lo_open = false;
   bool hi_open = false;
+  // A member of +inf passes Check() (a C++ default meaning "no limit"; text cannot write it).
+  bool infinity_ok = false;
 };
 
 namespace options_internal {
@@ -218,6 +226,24 @@ inline bool InRange(const OptionSpec& spec, double x) {
   return (spec.lo_open ? x > spec.lo : x >= spec.lo) && (spec.hi_open ? x < spec.hi : x <= spec.hi);
 }
 
+// What is wrong with a real member `m` (in the member's unit), or empty. Bounds are compared in
+// the member's unit with a relative slack of kScaledBoundSlack when the key's unit differs
+// (π [rad] against a closed bound of 180 [deg] is inside).
+inline std::string RealProblem(const OptionSpec& spec, double m) {
+  if ((spec.zero_is_unlimited || spec.infinity_ok) && m == std::numeric_limits<double>::infinity()) {
+    return {};
+  }
+  if (!std::isfinite(m)) return "must be finite";
+  if (spec.scale == 1.0) return InRange(spec, m) ? std::string() : "is out of range " + RangeText(spec);
+  constexpr double kScaledBoundSlack = 1e-12;
+  const double x = m / spec.scale;
+  const auto slack = [](double b) { return kScaledBoundSlack * std::max(1.0, std::abs(b)); };
+  // Open ends take no slack: (0, 180) stays open at 0.
+  const bool above_lo = spec.lo_open ? x > spec.lo : x >= spec.lo - slack(spec.lo);
+  const bool below_hi = spec.hi_open ? x < spec.hi : x <= spec.hi + slack(spec.hi);
+  return above_lo && below_hi ? std::string() : "is out of range " + RangeText(spec);
+}
+
 inline Status Bad(const OptionValue& v, const std::string& problem) {
   return Status::InvalidArgument(v.where + ": key '" + v.key + "': " + problem);
 }
@@ -233,6 +259,8 @@ class OptionSchema {
     std::string choices;                                  // "a | b | c" or empty
     std::function<Status(S*, const OptionValue&)> read;   // parse, check, store
     std::function<std::string(const S&)> show;            // the member as it would be written
+    // The member's problem (non-finite, out of range), or empty when it is valid.
+    std::function<std::string(const S&)> check = [](const S&) { return std::string(); };
   };
 
   // A field of type double, an integer type, bool, a NamedEnum or std::string (any text).
@@ -276,6 +304,7 @@ class OptionSchema {
         return sp.scale == 1.0 ? options_internal::FormatReal(m)
                                : options_internal::FormatScaled(m / sp.scale);
       };
+      f.check = [member, sp](const S& s) { return options_internal::RealProblem(sp, s.*member); };
     } else if constexpr (std::is_integral_v<T>) {
       f.type = OptionType::kInt;
       f.read = [member, sp](S* s, const OptionValue& v) {
@@ -293,6 +322,11 @@ class OptionSchema {
         return Status::Ok();
       };
       f.show = [member](const S& s) { return std::to_string(s.*member); };
+      f.check = [member, sp](const S& s) {
+        return options_internal::InRange(sp, static_cast<double>(s.*member))
+                   ? std::string()
+                   : "is out of range " + options_internal::RangeText(sp);
+      };
     } else if constexpr (NamedEnum<T>) {
       f.type = OptionType::kString;
       f.choices = NameList<T>(" | ");
@@ -335,25 +369,36 @@ class OptionSchema {
       return options_internal::Bad(v, "'" + v.text + "' is not one of: " + list);
     };
     f.show = [member](const S& s) { return s.*member; };
+    f.check = [member, allowed, list](const S& s) {
+      for (const std::string& a : allowed) {
+        if (s.*member == a) return std::string();
+      }
+      return "is not one of: " + list;
+    };
     fields_.push_back(std::move(f));
     return *this;
   }
 
-  // The fields of a nested struct's schema, reading into `member`.
+  // The fields of a nested struct's schema, reading into `member`, their keys prefixed by
+  // `key_prefix` (GimbalOptions' "min_yaw_deg" as the planner's "planner.min_yaw_deg").
   template <typename C>
-  OptionSchema& Include(C S::*member, const OptionSchema<C>& sub) {
+  OptionSchema& Include(C S::*member, const OptionSchema<C>& sub, const std::string& key_prefix = "") {
     for (const auto& g : sub.fields()) {
       Field f;
       f.spec = g.spec;
+      f.spec.key = key_prefix + g.spec.key;
       f.type = g.type;
       f.choices = g.choices;
       f.read = [member, r = g.read](S* s, const OptionValue& v) { return r(&(s->*member), v); };
       f.show = [member, sh = g.show](const S& s) { return sh(s.*member); };
+      f.check = [member, c = g.check](const S& s) { return c(s.*member); };
       fields_.push_back(std::move(f));
     }
     for (const auto& r : sub.requirements()) {
+      std::vector<std::string> keys;
+      for (const std::string& k : r.keys) keys.push_back(key_prefix + k);
       requirements_.push_back(
-          {r.keys, r.requirement, [member, h = r.holds](const S& s) { return h(s.*member); }});
+          {std::move(keys), r.requirement, [member, h = r.holds](const S& s) { return h(s.*member); }});
     }
     return *this;
   }
@@ -362,7 +407,8 @@ class OptionSchema {
   // every key, and its failure names `keys` (declared keys of this schema), their values and
   // where the first of them that the source sets was set (list the rule's subject first):
   //   configs/x.yaml:7: keys 'gimbal.min_pitch_deg' = 30, 'gimbal.max_pitch_deg' = 10: min <= max
-  // Requirements of an included schema come along with its fields.
+  // Requirements of an included schema come along with its fields. A requirement on members
+  // no key sets (derived values, the mount from the world) has no keys; its message is the rule.
   OptionSchema& Require(std::vector<std::string> keys, std::string requirement,
                         std::function<bool(const S&)> holds) {
     requirements_.push_back({std::move(keys), std::move(requirement), std::move(holds)});
@@ -381,6 +427,25 @@ class OptionSchema {
       if (!r.holds(*out)) return RequirementFailure(r, source, *out);
     }
     return Status::Ok();
+  }
+
+  // Checks a struct filled in C++ against the declarations: each numeric member finite (or
+  // +inf where 0 means unlimited) and in its range, converted to the key's unit, then every
+  // requirement. On failure returns false with *error (when not null) naming the key:
+  //   key 'sampling.n_sp' = 3: N_SP must be even (samples symmetric about the motion)
+  bool Check(const S& s, std::string* error) const {
+    for (const Field& f : fields_) {
+      const std::string problem = f.check(s);
+      if (problem.empty()) continue;
+      if (error != nullptr) *error = "key '" + f.spec.key + "' = " + f.show(s) + " " + problem;
+      return false;
+    }
+    for (const Requirement& r : requirements_) {
+      if (r.holds(s)) continue;
+      if (error != nullptr) *error = KeysText(r, nullptr, s, nullptr) + r.requirement;
+      return false;
+    }
+    return true;
   }
 
   // The declarations with the defaults of `defaults`, keys prefixed by `key_prefix`.
@@ -412,8 +477,11 @@ class OptionSchema {
   const std::vector<Requirement>& requirements() const { return requirements_; }
 
  private:
-  Status RequirementFailure(const Requirement& r, const OptionSource& source, const S& s) const {
-    std::string where;
+  // "key 'a' = 1: " or "keys 'a' = 1, 'b' = 2: " (empty for a requirement without keys), the
+  // keys as `source` spells them (when given); *where is the first set key's origin.
+  std::string KeysText(const Requirement& r, const OptionSource* source, const S& s,
+                       std::string* where) const {
+    if (r.keys.empty()) return "";
     std::string keys = r.keys.size() == 1 ? "key " : "keys ";
     for (size_t i = 0; i < r.keys.size(); ++i) {
       const std::string& key = r.keys[i];
@@ -423,14 +491,20 @@ class OptionSchema {
       }
       // The key as the source spells it (a YAML source adds its path: "world.background").
       std::string spelled = key;
-      if (const std::optional<OptionValue> v = source.Get(key)) {
-        if (where.empty()) where = v->where;  // the first key's: the rule's subject
+      if (const std::optional<OptionValue> v = source ? source->Get(key) : std::nullopt) {
+        if (where != nullptr && where->empty()) *where = v->where;  // the rule's subject
         spelled = v->key;
       }
       keys += (i == 0 ? "'" : ", '") + spelled + "'";
       if (field != nullptr) keys += " = " + field->show(s);
     }
-    return Status::InvalidArgument((where.empty() ? "defaults" : where) + ": " + keys + ": " +
+    return keys + ": ";
+  }
+
+  Status RequirementFailure(const Requirement& r, const OptionSource& source, const S& s) const {
+    std::string where;
+    const std::string keys = KeysText(r, &source, s, &where);
+    return Status::InvalidArgument((where.empty() ? "defaults" : where) + ": " + keys +
                                    r.requirement);
   }
 

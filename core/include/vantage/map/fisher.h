@@ -62,6 +62,7 @@
 #include <string_view>
 
 #include "vantage/common/enum_names.h"
+#include "vantage/common/options.h"
 
 namespace vantage {
 
@@ -84,7 +85,10 @@ struct FisherOptions {
   double focal_length_px = 466.0;       // 640 px over a 69° horizontal FOV
   // Points closer than this give no information (avoids the 1/d² singularity) [m].
   double min_distance = 0.05;
-  bool IsValid(std::string* error) const;
+  // The keys map.criterion, map.block, map.fisher and the noise model's map.*; IsValid
+  // checks the same declarations.
+  static const OptionSchema<FisherOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;

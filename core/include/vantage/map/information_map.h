@@ -41,6 +41,7 @@
 #include "vantage/common/enum_names.h"
 #include "vantage/common/status.h"
 #include "vantage/map/fisher.h"
+#include "vantage/common/options.h"
 
 namespace vantage {
 
@@ -72,8 +73,10 @@ struct InformationMapOptions {
   double resolution = 0.4;
   // Fisher-information model (noise model and optimality criterion).
   FisherOptions fisher;
-  // Whether the validated options are usable; on failure *error names the field.
-  bool IsValid(std::string* error) const;
+  // The keys map.* (with FisherOptions'); IsValid checks the same declarations (on
+  // failure *error names the key).
+  static const OptionSchema<InformationMapOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 // Key offset 2^15 (octomap's tree_max_val at depth 16) and neighbourhood size N_ne = 27 (Eq. 6).

@@ -45,6 +45,7 @@
 #include "vantage/map/fisher.h"
 #include "vantage/map/information_map.h"
 #include "vantage/planning/sampling.h"
+#include "vantage/common/options.h"
 
 namespace vantage {
 
@@ -80,7 +81,9 @@ struct GainOptions {
   // paper's fused I = I^D·I^F (Eq. 9, default), or one of Fig. 6's single layers (I^F only,
   // I^D only) for ablations such as the Fig. 7 map evaluation.
   InformationLayer layer = InformationLayer::kWeighted;
-  bool IsValid(std::string* error) const;
+  // The keys gain.*; IsValid checks the same declarations.
+  static const OptionSchema<GainOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 class LocalInformation {

@@ -22,6 +22,7 @@
 #include <string>
 
 #include "vantage/common/status.h"
+#include "vantage/common/options.h"
 
 namespace vantage {
 
@@ -34,7 +35,10 @@ struct GimbalOptions {
   double max_yaw = std::numbers::pi;
   double min_pitch = -0.5 * std::numbers::pi;
   double max_pitch = 0.5 * std::numbers::pi;
-  bool IsValid(std::string* error) const;
+  // The joint limits as keys min_yaw_deg, ... [deg] (the planner's are planner.min_yaw_deg,
+  // ...); the mount is not a key (the world's). IsValid checks the same declarations.
+  static const OptionSchema<GimbalOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 struct GimbalAngles {

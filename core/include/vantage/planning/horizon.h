@@ -58,6 +58,7 @@
 #include "vantage/optim/cost_graph.h"
 #include "vantage/planning/gimbal.h"
 #include "vantage/planning/polynomial.h"
+#include "vantage/common/options.h"
 
 namespace vantage {
 
@@ -90,7 +91,10 @@ struct HorizonOptions {
   bool constrain_gimbal = false;
   // Max |θ_t − θ_{t−1}| between consecutive horizon steps [rad]; +inf: no constraint.
   double max_angle_change = std::numeric_limits<double>::infinity();
-  bool IsValid(std::string* error) const;
+  // The keys horizon.*; sample_spacing is the planner's (no key). IsValid checks the same
+  // declarations.
+  static const OptionSchema<HorizonOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 // Continuous gain model of one horizon step.

@@ -48,6 +48,7 @@
 
 #include "vantage/common/enum_names.h"
 #include "vantage/planning/polynomial.h"
+#include "vantage/common/options.h"
 
 namespace vantage {
 
@@ -82,7 +83,9 @@ struct ReleaseOptions {
   // Position k takes step k's gradient (the release, igo_planner.cpp:429-434) instead of
   // step k − 1's.
   bool off_by_one = true;
-  bool IsValid(std::string* error) const;
+  // The keys release.* (the preset sets off_by_one); IsValid checks the same declarations.
+  static const OptionSchema<ReleaseOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 // Lateral index of sample s (0..2·lateral_half_count): i = s − lateral_half_count.

@@ -61,11 +61,16 @@ struct PlannerCommonOptions {
   double fallback_distance = 4.0;
   // Time step of the constant-velocity prediction [s] (used only without future positions).
   double prediction_time_step = 0.1;
-  bool IsValid(std::string* error) const;
+  // The keys sampling.*, gain.*, planner.* (the planner's gimbal limits). IsValid checks the same declarations.
+  static const OptionSchema<PlannerCommonOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 struct PasOptions {
   PlannerCommonOptions common;
+  // The common keys. IsValid checks the same declarations.
+  static const OptionSchema<PasOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 struct UsvOptions {
@@ -74,17 +79,26 @@ struct UsvOptions {
   double horizontal_fov = 69.0 * std::numbers::pi / 180.0;  // Table I
   double vertical_fov = 42.0 * std::numbers::pi / 180.0;    // Table I
   double max_range = 10.0;                                  // Table I [m]
+  // The common keys and usv.*. IsValid checks the same declarations.
+  static const OptionSchema<UsvOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 struct MstOptions {
   PlannerCommonOptions common;
   int num_samples = 500;      // Sec. V-C
   double max_distance = 5.0;  // Sec. V-C [m]
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1;     // the run's (vantage run --seeds), not a key
+  // The common keys and mst.*. IsValid checks the same declarations.
+  static const OptionSchema<MstOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 struct RsdtOptions {
   PlannerCommonOptions common;
+  // The common keys. IsValid checks the same declarations.
+  static const OptionSchema<RsdtOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 struct IglovOptions {
@@ -97,6 +111,9 @@ struct IglovOptions {
   PolynomialFitOptions polynomial;
   BestPointOptions best_point;
   HorizonOptions horizon;
+  // planner.preset, the common keys, polynomial.*, horizon.* and release.*. IsValid checks the same declarations.
+  static const OptionSchema<IglovOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 StatusOr<std::unique_ptr<Planner>> CreatePasPlanner(const PasOptions& options);

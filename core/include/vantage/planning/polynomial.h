@@ -34,6 +34,7 @@
 
 #include "vantage/common/enum_names.h"
 #include "vantage/common/status.h"
+#include "vantage/common/options.h"
 
 namespace vantage {
 
@@ -47,7 +48,9 @@ struct PolynomialFitOptions {
   // Degree n (Table I: 6). Needs at least n + 1 samples.
   int degree = 6;
   PolynomialFitMethod method = PolynomialFitMethod::kScaledQr;
-  bool IsValid(std::string* error) const;
+  // The keys polynomial.degree, polynomial.fit; IsValid checks the same declarations.
+  static const OptionSchema<PolynomialFitOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 class Polynomial1d {
@@ -125,7 +128,10 @@ struct BestPointOptions {
   // peak and prefers circles with broad, lower gains; ties: the larger polynomial value).
   enum class Circle { kPolynomialValue, kBestSample };
   Circle circle = Circle::kPolynomialValue;
-  bool IsValid(std::string* error) const;
+  // The keys polynomial.best_point*, polynomial.best_circle; IsValid checks the same
+  // declarations.
+  static const OptionSchema<BestPointOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 constexpr std::array<EnumName<BestPointOptions::Circle>, 2> EnumNames(BestPointOptions::Circle) {
   return {{{BestPointOptions::Circle::kPolynomialValue, "polynomial"},

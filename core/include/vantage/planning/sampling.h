@@ -24,6 +24,8 @@
 #include <numbers>
 #include <string>
 
+#include "vantage/common/options.h"
+
 namespace vantage {
 
 // Relative slack of the angle checks: N_SP/2·Δθ = π given in degrees (20° · 9) is π only up
@@ -46,7 +48,10 @@ struct SamplingOptions {
   // circle has 2·⌊θ_max/Δθ⌋ + 1 points (at most N_SP + 1). Must be >= Δθ.
   double sector_half_angle = std::numbers::pi;
 
-  bool IsValid(std::string* error) const;
+  // The keys sampling.* (Table I names), their ranges and the rules across them; IsValid
+  // checks the same declarations.
+  static const OptionSchema<SamplingOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 
   int num_circles() const { return num_anchor_points + 1; }
   // Samples on each side of the motion direction: min(N_SP/2, ⌊θ_max/Δθ⌋).

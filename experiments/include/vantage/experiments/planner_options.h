@@ -1,20 +1,27 @@
 #pragma once
-// Option schemas of the planners (vantage/common/options.h): the configuration keys every
-// planner shares (sampling.*, gain.*, the planner's gimbal limits) and each planner's own.
-// A planner maker of the registry reads its Options struct with its schema:
+// Reading a planner's Options struct with its schema (vantage/common/options.h). Each Options
+// struct declares its keys in a static Schema() next to the struct (core/src/planning/: the
+// common keys sampling.*, gain.* and the planner's gimbal limits in
+// PlannerCommonOptions::Schema(), then each planner's own); its IsValid() checks the same
+// declarations. A planner maker of the registry reads its options with:
 //
-//   const OptionSchema<MyOptions>& MySchema() {
-//     static const OptionSchema<MyOptions> s = OptionSchema<MyOptions>()
-//         .Include(&MyOptions::common, PlannerCommonSchema())
-//         .Add({.key = "my.weight", .doc = "weight of my term", .lo = 0.0}, &MyOptions::weight);
-//     return s;
-//   }
+//   struct MyOptions {
+//     PlannerCommonOptions common;
+//     double weight = 0.5;
+//     static const OptionSchema<MyOptions>& Schema() {
+//       static const OptionSchema<MyOptions> s = OptionSchema<MyOptions>()
+//           .Include(&MyOptions::common, PlannerCommonOptions::Schema())
+//           .Add({.key = "my.weight", .doc = "weight of my term", .lo = 0.0}, &MyOptions::weight);
+//       return s;
+//     }
+//     bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
+//   };
 //   StatusOr<std::unique_ptr<Planner>> MakeMy(const OptionSource& src, const PlannerEnvironment& env) {
 //     MyOptions o;
-//     VANTAGE_RETURN_IF_ERROR(ReadPlannerOptions(MySchema(), src, env, &o));
+//     VANTAGE_RETURN_IF_ERROR(ReadPlannerOptions(MyOptions::Schema(), src, env, &o));
 //     return CreateMyPlanner(o);
 //   }
-//   // experiments/src/planner_factory.cpp, kPlanners: {"my", &MakeMy, &Describe<MySchema>},
+//   // experiments/src/planner_factory.cpp, kPlanners: {"my", &MakeMy, &Describe<MyOptions>},
 // and a YAML default for each new key in configs/defaults.yaml (optional: a declared key without
 // one keeps the member initializer).
 
@@ -23,16 +30,6 @@
 #include "vantage/planning/planners.h"
 
 namespace vantage {
-
-// sampling.* and gain.*, also read by the regression evaluation (regression_eval.h).
-const OptionSchema<SamplingOptions>& SamplingSchema();
-const OptionSchema<GainOptions>& GainSchema();
-const OptionSchema<PlannerCommonOptions>& PlannerCommonSchema();
-const OptionSchema<PasOptions>& PasSchema();
-const OptionSchema<UsvOptions>& UsvSchema();
-const OptionSchema<MstOptions>& MstSchema();
-const OptionSchema<RsdtOptions>& RsdtSchema();
-const OptionSchema<IglovOptions>& IglovSchema();
 
 // The schema's keys from `source`, then what the environment knows (the gimbal mount; the seed
 // of options with a `seed` member).
