@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "random.h"
 
@@ -216,119 +218,206 @@ double Observer::LandmarkNormal(std::uint64_t landmark_id) const {
   return internal::HashNormal(seed_, landmark_id);
 }
 
-// One frame over one random stream whose draw order fixes every record: a split must keep that
-// order (left open in issue 13).
-// NOLINTNEXTLINE(readability-function-size): see above
-Observation Observer::Observe(const World& world, const Eigen::Isometry3d& T_world_camera,
-                              const CameraTwist& twist, int frame_index, double time) const {
-  const CameraIntrinsics& K = options_.intrinsics;
-  const FeaturePyramid& pyr = options_.pyramid;
-  std::mt19937_64 rng(internal::MixSeed(seed_, static_cast<std::uint64_t>(frame_index)));
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  const double rho = options_.detection_repeatability;
-  const double w_landmark = std::sqrt(rho), w_frame = std::sqrt(1.0 - rho);
-  const Eigen::Isometry3d T_cw = T_world_camera.inverse();
-  const Eigen::Vector3d c = T_world_camera.translation();
-  const Frustum frustum = MakeFrustum(K, T_world_camera);
-  const double f_mean = std::sqrt(K.fx * K.fy);
-  const double top_scale = pyr.Scale(pyr.levels);  // 1.2^L: the pyramid's scale range
-  const std::vector<int> per_level = options_.FeaturesPerLevel();
+namespace {
 
-  // Level grids: about N_o cells each, aspect as the image.
-  std::vector<int> grid_cols(pyr.levels), grid_rows(pyr.levels), grid_offset(pyr.levels + 1, 0);
-  for (int o = 0; o < pyr.levels; ++o) {
+// One frame's random stream. Every draw of a frame comes from it, in an order that fixes every
+// record: the ground candidates, the stored landmarks, their water reflections (each a normal
+// and, if detected, a uniform), then per kept feature its pixel, ripple and disparity normals and
+// its descriptor's flip seed. The helpers that draw take it by reference: a copy, or a fresh
+// std::normal_distribution (which caches its second value), would change the stream.
+struct FrameRandom {
+  std::mt19937_64 rng;
+  std::uniform_real_distribution<double> unit{0.0, 1.0};
+  std::normal_distribution<double> normal{0.0, 1.0};
+};
+
+// Level grids: about N_o cells each, aspect as the image; level o's cells are
+// [offset[o], offset[o + 1]).
+struct LevelGrids {
+  std::vector<int> cols, rows, offset;
+};
+
+LevelGrids MakeLevelGrids(const CameraIntrinsics& K, int levels, const std::vector<int>& per_level) {
+  LevelGrids g{std::vector<int>(levels), std::vector<int>(levels), std::vector<int>(levels + 1, 0)};
+  for (int o = 0; o < levels; ++o) {
     const double n = std::max(1, per_level[o]);
-    grid_cols[o] = std::max(1, static_cast<int>(std::lround(std::sqrt(n * K.width / K.height))));
-    grid_rows[o] = std::max(1, static_cast<int>(std::lround(n / grid_cols[o])));
-    grid_offset[o + 1] = grid_offset[o] + grid_cols[o] * grid_rows[o];
+    g.cols[o] = std::max(1, static_cast<int>(std::lround(std::sqrt(n * K.width / K.height))));
+    g.rows[o] = std::max(1, static_cast<int>(std::lround(n / g.cols[o])));
+    g.offset[o + 1] = g.offset[o] + g.cols[o] * g.rows[o];
   }
+  return g;
+}
 
-  Observation out;
-  out.frame.index = frame_index;
-  out.frame.time = time;
-  ObservationSummary& sum = out.summary;
-  std::vector<Candidate> detected;
-  std::vector<Landmark> ground;  // this frame's ground landmarks (candidates point into it)
-  ground.reserve(1 << 15);
-  double blur_total = 0.0;
-  int facing = 0;
+// One frame of Observer::Observe: its camera, culling bounds and working state. The landmarks
+// it generates (ground, mirrored) are members that candidates point into, so it is neither
+// copied nor moved.
+class FrameObserver {
+ public:
+  FrameObserver(const Observer& observer, std::uint64_t seed, const World& world,
+                const Eigen::Isometry3d& T_world_camera, const CameraTwist& twist);
+  FrameObserver(const FrameObserver&) = delete;
+  FrameObserver& operator=(const FrameObserver&) = delete;
 
-  auto consider_as = [&](const Landmark& l, const Reflection* reflection) {
-    ++sum.generated;
-    const Eigen::Vector3d p_c = T_cw * l.position;
-    if (!(p_c.z() > 0.0) || p_c.z() > K.max_range) return;
-    const int octave = Octave(l.scale, p_c.z());
-    if (octave < 0 || octave >= pyr.levels) return;
-    const Eigen::Vector2d uv = K.Project(p_c);
-    if (uv.x() < 0.0 || uv.y() < 0.0 || uv.x() >= K.width || uv.y() >= K.height) return;
-    ++sum.in_frustum;
-    const Eigen::Vector3d to_camera = c - l.position;
-    const double cos_view = l.normal.dot(to_camera) / to_camera.norm();
-    if (cos_view <= 0.0) {
-      ++sum.back_facing;
-      return;
-    }
-    ++facing;
-    const Eigen::Vector2d velocity = ImageVelocity(p_c, twist);
-    const double blur = options_.exposure_time * velocity.norm();
-    blur_total += blur;
-    const double p = DetectionProbability(l.texture, cos_view, blur);
-    const double z = w_landmark * LandmarkNormal(l.id) + w_frame * normal(rng);
-    if (0.5 * std::erfc(-z / std::sqrt(2.0)) >= p) return;  // Φ(z) >= P: not detected
-    const int col = std::min(static_cast<int>(uv.x() / K.width * grid_cols[octave]),
-                             grid_cols[octave] - 1);
-    const int row = std::min(static_cast<int>(uv.y() / K.height * grid_rows[octave]),
-                             grid_rows[octave] - 1);
-    detected.push_back({&l, p_c, uv, velocity, blur, p * unit(rng), octave,
-                        grid_offset[octave] + row * grid_cols[octave] + col, reflection});
-  };
-  auto consider = [&](const Landmark& l) { consider_as(l, nullptr); };
+  // The candidates in draw order (see FrameRandom): ground, stored, reflections.
+  void DetectCandidates(FrameRandom& random);
+  // The kept candidates (indices into the detected), within the per-level budget. No draws.
+  std::vector<int> SelectWithinBudget();
+  // Keypoint position, depth and descriptor of each kept candidate, in order. Draws.
+  void SynthesizeFeatures(const std::vector<int>& kept, FrameRandom& random, Observation* out);
 
-  const double tan_x = std::max(K.cx, K.width - K.cx) / K.fx;
-  const double tan_y = std::max(K.cy, K.height - K.cy) / K.fy;
-  const double corner_stretch = std::sqrt(1.0 + tan_x * tan_x + tan_y * tan_y);
+  ObservationSummary summary;
+
+ private:
+  // Draws a normal, and a uniform if detected.
+  void Consider(const Landmark& l, const Reflection* reflection, FrameRandom& random);
+  // This frame's ground landmarks that may be seen, into `ground_`. No draws.
+  void GatherGround();
+  // The water reflections of the stored landmarks, into `mirrored_`/`reflections_`. No draws.
+  void GatherReflections();
+  // Every stored landmark of the visible scale bins within the frustum's reach, to `f`.
+  void ForEachStoredLandmarkInReach(const std::function<void(const Landmark&)>& f) const;
+
+  const Observer& observer_;
+  const ObserverOptions& options_;
+  const std::uint64_t seed_;
+  const World& world_;
+  const CameraIntrinsics& K_;
+  const FeaturePyramid& pyr_;
+  const CameraTwist& twist_;
+  const Eigen::Isometry3d& T_world_camera_;
+  const Eigen::Isometry3d T_cw_;
+  const Eigen::Vector3d c_;
+  const Frustum frustum_;
+  const double f_mean_;
+  const double top_scale_;  // 1.2^L: the pyramid's scale range
+  const std::vector<int> per_level_;
+  const LevelGrids grids_;
+  double w_landmark_ = 0.0, w_frame_ = 0.0;  // detection_repeatability's weights
+  double corner_stretch_ = 0.0;              // distance / depth at the image's far corner
+  double z_near_ = 0.0;                      // no patch is seen closer than this
+  int bin_lo_ = 0, bin_hi_ = 0;              // the scale bins that can be seen
+
+  std::vector<Candidate> detected_;
+  std::vector<Landmark> ground_;  // this frame's ground landmarks (candidates point into it)
+  std::vector<Landmark> mirrored_;
+  std::vector<Reflection> reflections_;
+  double blur_total_ = 0.0;
+  int facing_ = 0;
+};
+
+FrameObserver::FrameObserver(const Observer& observer, std::uint64_t seed, const World& world,
+                             const Eigen::Isometry3d& T_world_camera, const CameraTwist& twist)
+    : observer_(observer),
+      options_(observer.options()),
+      seed_(seed),
+      world_(world),
+      K_(options_.intrinsics),
+      pyr_(options_.pyramid),
+      twist_(twist),
+      T_world_camera_(T_world_camera),
+      T_cw_(T_world_camera.inverse()),
+      c_(T_world_camera.translation()),
+      frustum_(MakeFrustum(K_, T_world_camera)),
+      f_mean_(std::sqrt(K_.fx * K_.fy)),
+      top_scale_(pyr_.Scale(pyr_.levels)),
+      per_level_(options_.FeaturesPerLevel()),
+      grids_(MakeLevelGrids(K_, pyr_.levels, per_level_)) {
+  const double rho = options_.detection_repeatability;
+  w_landmark_ = std::sqrt(rho);
+  w_frame_ = std::sqrt(1.0 - rho);
+  const double tan_x = std::max(K_.cx, K_.width - K_.cx) / K_.fx;
+  const double tan_y = std::max(K_.cy, K_.height - K_.cy) / K_.fy;
+  corner_stretch_ = std::sqrt(1.0 + tan_x * tan_x + tan_y * tan_y);
   // Scale bins that can be seen: depth z in (f s_k / (P 1.2^L), 1.2 f s_k / P] meets
   // (0, max_range]. Ground cells are culled against the frustum and that depth band.
-  const double z_near = std::max(K.min_range, 1e-3);  // no patch is seen closer than this
-  const int bin_lo = World::BinOf(z_near * pyr.patch_size / (f_mean * World::kScaleStep));
-  const int bin_hi = World::BinOf(K.max_range * pyr.patch_size * top_scale / f_mean) + 1;
-  const HeightField& terrain = world.terrain();
+  z_near_ = std::max(K_.min_range, 1e-3);
+  bin_lo_ = World::BinOf(z_near_ * pyr_.patch_size / (f_mean_ * World::kScaleStep));
+  bin_hi_ = World::BinOf(K_.max_range * pyr_.patch_size * top_scale_ / f_mean_) + 1;
+}
+
+void FrameObserver::Consider(const Landmark& l, const Reflection* reflection, FrameRandom& random) {
+  ++summary.generated;
+  const Eigen::Vector3d p_c = T_cw_ * l.position;
+  if (!(p_c.z() > 0.0) || p_c.z() > K_.max_range) return;
+  const int octave = observer_.Octave(l.scale, p_c.z());
+  if (octave < 0 || octave >= pyr_.levels) return;
+  const Eigen::Vector2d uv = K_.Project(p_c);
+  if (uv.x() < 0.0 || uv.y() < 0.0 || uv.x() >= K_.width || uv.y() >= K_.height) return;
+  ++summary.in_frustum;
+  const Eigen::Vector3d to_camera = c_ - l.position;
+  const double cos_view = l.normal.dot(to_camera) / to_camera.norm();
+  if (cos_view <= 0.0) {
+    ++summary.back_facing;
+    return;
+  }
+  ++facing_;
+  const Eigen::Vector2d velocity = observer_.ImageVelocity(p_c, twist_);
+  const double blur = options_.exposure_time * velocity.norm();
+  blur_total_ += blur;
+  const double p = observer_.DetectionProbability(l.texture, cos_view, blur);
+  const double z = w_landmark_ * observer_.LandmarkNormal(l.id) + w_frame_ * random.normal(random.rng);
+  if (0.5 * std::erfc(-z / std::sqrt(2.0)) >= p) return;  // Φ(z) >= P: not detected
+  const int col = std::min(static_cast<int>(uv.x() / K_.width * grids_.cols[octave]),
+                           grids_.cols[octave] - 1);
+  const int row = std::min(static_cast<int>(uv.y() / K_.height * grids_.rows[octave]),
+                           grids_.rows[octave] - 1);
+  detected_.push_back({&l, p_c, uv, velocity, blur, p * random.unit(random.rng), octave,
+                       grids_.offset[octave] + row * grids_.cols[octave] + col, reflection});
+}
+
+void FrameObserver::DetectCandidates(FrameRandom& random) {
+  GatherGround();
+  // Candidates point into `ground_`: consider them only once it stops growing.
+  for (const Landmark& l : ground_) Consider(l, nullptr, random);
+  // Stored landmarks within the farthest point of the frustum at the bin's largest depth.
+  ForEachStoredLandmarkInReach([&](const Landmark& l) { Consider(l, nullptr, random); });
+  if (options_.water_reflections) {
+    GatherReflections();
+    // Candidates point into these vectors: consider them only now that they are complete.
+    for (std::size_t k = 0; k < mirrored_.size(); ++k) Consider(mirrored_[k], &reflections_[k], random);
+  }
+  summary.detected = static_cast<int>(detected_.size());
+  summary.mean_blur_px = facing_ > 0 ? blur_total_ / facing_ : 0.0;
+}
+
+void FrameObserver::GatherGround() {
+  ground_.reserve(1 << 15);
+  const HeightField& terrain = world_.terrain();
   // The terrain's height range over the current ground cell: its centre height ± the slope
   // bound times the half diagonal, within the global range.
   double h_lo = terrain.MinHeight(), h_hi = terrain.MaxHeight();
-  const Eigen::Vector3d axis = T_world_camera.linear().col(2);
-  const Eigen::Vector2d& bmin = world.options().bounds_min;
+  const Eigen::Vector3d axis = T_world_camera_.linear().col(2);
+  const Eigen::Vector2d& bmin = world_.options().bounds_min;
   // A ground landmark's height is unknown before the costly terrain evaluation, but lies in
   // [h_lo, h_hi]: keep it only if the segment of its possible camera positions can be in the
-  // image at a depth where its scale is a pyramid level (exact test follows in `consider`).
-  const Eigen::Vector3d up_c = T_cw.linear().col(2);
+  // image at a depth where its scale is a pyramid level (exact test follows in `Consider`).
+  const Eigen::Vector3d up_c = T_cw_.linear().col(2);
   const World::GroundFilter may_be_seen = [&](const Eigen::Vector2d& xy, double scale) {
-    const Eigen::Vector3d a = T_cw * Eigen::Vector3d(xy.x(), xy.y(), h_hi);
+    const Eigen::Vector3d a = T_cw_ * Eigen::Vector3d(xy.x(), xy.y(), h_hi);
     const Eigen::Vector3d b = a - (h_hi - h_lo) * up_c;
     const double za = a.z(), zb = b.z();
     const double z_min = std::min(za, zb), z_max = std::max(za, zb);
-    if (z_max <= 0.0 || z_min > K.max_range) return false;
-    const double z_far = f_mean * scale / pyr.patch_size;  // level 0's far edge
-    if (z_min > z_far || z_max <= z_far / top_scale) return false;
+    if (z_max <= 0.0 || z_min > K_.max_range) return false;
+    const double z_far = f_mean_ * scale / pyr_.patch_size;  // level 0's far edge
+    if (z_min > z_far || z_max <= z_far / top_scale_) return false;
     if (z_min <= 0.0) return true;  // the segment crosses the camera plane: keep
-    const Eigen::Vector2d ua = K.Project(a), ub = K.Project(b);
-    return std::max(ua.x(), ub.x()) >= 0.0 && std::min(ua.x(), ub.x()) < K.width &&
-           std::max(ua.y(), ub.y()) >= 0.0 && std::min(ua.y(), ub.y()) < K.height;
+    const Eigen::Vector2d ua = K_.Project(a), ub = K_.Project(b);
+    return std::max(ua.x(), ub.x()) >= 0.0 && std::min(ua.x(), ub.x()) < K_.width &&
+           std::max(ua.y(), ub.y()) >= 0.0 && std::min(ua.y(), ub.y()) < K_.height;
   };
-  for (int bin = bin_lo; bin <= bin_hi; ++bin) {
+  for (int bin = bin_lo_; bin <= bin_hi_; ++bin) {
     const double s_k = World::BinScale(bin);
-    const double z_lo = f_mean * s_k / (pyr.patch_size * top_scale);
-    const double z_hi = std::min(K.max_range, World::kScaleStep * f_mean * s_k / pyr.patch_size);
-    if (z_lo > K.max_range || z_hi < z_near) continue;
+    const double z_lo = f_mean_ * s_k / (pyr_.patch_size * top_scale_);
+    const double z_hi = std::min(K_.max_range, World::kScaleStep * f_mean_ * s_k / pyr_.patch_size);
+    if (z_lo > K_.max_range || z_hi < z_near_) continue;
     // Ground cells within the frustum's xy box whose depth range along the optical axis meets
     // the band and which may intersect the frustum.
     const double cell = World::GroundCellSize(bin);
-    const Eigen::Vector2i count = world.GroundCellCount(bin);
+    const Eigen::Vector2i count = world_.GroundCellCount(bin);
     // Within the frustum, depth <= z_hi means distance <= z_hi · corner_stretch.
-    const Eigen::Vector2d reach = Eigen::Vector2d::Constant(z_hi * corner_stretch);
-    const Eigen::Vector2d lo = frustum.xy_min.cwiseMax(c.head<2>() - reach) - bmin;
-    const Eigen::Vector2d hi = frustum.xy_max.cwiseMin(c.head<2>() + reach) - bmin;
+    const Eigen::Vector2d reach = Eigen::Vector2d::Constant(z_hi * corner_stretch_);
+    const Eigen::Vector2d lo = frustum_.xy_min.cwiseMax(c_.head<2>() - reach) - bmin;
+    const Eigen::Vector2d hi = frustum_.xy_max.cwiseMin(c_.head<2>() + reach) - bmin;
     const int i0 = std::max(0, static_cast<int>(std::floor(lo.x() / cell)));
     const int i1 = std::min(count.x() - 1, static_cast<int>(std::floor(hi.x() / cell)));
     const int j0 = std::max(0, static_cast<int>(std::floor(lo.y() / cell)));
@@ -340,7 +429,7 @@ Observation Observer::Observe(const World& world, const Eigen::Isometry3d& T_wor
           h_hi = terrain.MaxHeight();
           const Eigen::Vector3d lo_g(bmin.x() + i * cell, bmin.y() + j * cell, h_lo);
           const Eigen::Vector3d hi_g(lo_g.x() + cell, lo_g.y() + cell, h_hi);
-          if (!frustum.MayIntersect(lo_g, hi_g)) continue;
+          if (!frustum_.MayIntersect(lo_g, hi_g)) continue;
         }
         const Eigen::Vector2d centre = bmin + cell * Eigen::Vector2d(i + 0.5, j + 0.5);
         const double spread = terrain.MaxSlope() * cell * std::sqrt(0.5);
@@ -351,95 +440,88 @@ Observation Observer::Observe(const World& world, const Eigen::Isometry3d& T_wor
         const Eigen::Vector3d box_hi(box_lo.x() + cell, box_lo.y() + cell, h_hi);
         double z_min_box = 0.0, z_max_box = 0.0;
         for (int a = 0; a < 3; ++a) {
-          const double lo_a = (box_lo[a] - c[a]) * axis[a], hi_a = (box_hi[a] - c[a]) * axis[a];
+          const double lo_a = (box_lo[a] - c_[a]) * axis[a], hi_a = (box_hi[a] - c_[a]) * axis[a];
           z_min_box += std::min(lo_a, hi_a);
           z_max_box += std::max(lo_a, hi_a);
         }
         if (z_min_box > z_hi || z_max_box < z_lo) continue;
-        if (!frustum.MayIntersect(box_lo, box_hi)) continue;
-        world.GroundLandmarksInCell(bin, i, j, &ground, &may_be_seen);
+        if (!frustum_.MayIntersect(box_lo, box_hi)) continue;
+        world_.GroundLandmarksInCell(bin, i, j, &ground_, &may_be_seen);
       }
     }
   }
-  // Candidates point into `ground`: consider them only once it stops growing.
-  for (const Landmark& l : ground) consider(l);
-  // Stored landmarks within the farthest point of the frustum at the bin's largest depth.
-  for (int bin = std::max(bin_lo, world.min_stored_bin());
-       bin <= std::min(bin_hi, world.max_stored_bin()); ++bin) {
+}
+
+void FrameObserver::ForEachStoredLandmarkInReach(const std::function<void(const Landmark&)>& f) const {
+  for (int bin = std::max(bin_lo_, world_.min_stored_bin());
+       bin <= std::min(bin_hi_, world_.max_stored_bin()); ++bin) {
     const double z_hi =
-        std::min(K.max_range, World::kScaleStep * f_mean * World::BinScale(bin) / pyr.patch_size);
-    world.ForEachStoredLandmarkNear(bin, c.head<2>(), z_hi * corner_stretch, consider);
+        std::min(K_.max_range, World::kScaleStep * f_mean_ * World::BinScale(bin) / pyr_.patch_size);
+    world_.ForEachStoredLandmarkNear(bin, c_.head<2>(), z_hi * corner_stretch_, f);
   }
-  // Water reflections of the stored landmarks (step 9). The water surface is the terrain at
-  // the mirror point W, found by fixed-point iteration from the height under the landmark.
-  std::vector<Landmark> mirrored;
-  std::vector<Reflection> reflections;
-  if (options_.water_reflections) {
-    const auto reflect = [&](const Landmark& l) {
-      double h = terrain.Height(l.position.x(), l.position.y());
-      Eigen::Vector3d w;
-      for (int iteration = 0; iteration < 3; ++iteration) {
-        if (!(c.z() > h && l.position.z() > h)) return;
-        const Eigen::Vector3d v(l.position.x(), l.position.y(), 2.0 * h - l.position.z());
-        w = c + (c.z() - h) / (c.z() - v.z()) * (v - c);
-        h = terrain.Height(w.x(), w.y());
-      }
+}
+
+// Water reflections of the stored landmarks (step 9). The water surface is the terrain at the
+// mirror point W, found by fixed-point iteration from the height under the landmark.
+void FrameObserver::GatherReflections() {
+  const HeightField& terrain = world_.terrain();
+  const Eigen::Vector3d& c = c_;
+  ForEachStoredLandmarkInReach([&](const Landmark& l) {
+    double h = terrain.Height(l.position.x(), l.position.y());
+    Eigen::Vector3d w;
+    for (int iteration = 0; iteration < 3; ++iteration) {
       if (!(c.z() > h && l.position.z() > h)) return;
       const Eigen::Vector3d v(l.position.x(), l.position.y(), 2.0 * h - l.position.z());
       w = c + (c.z() - h) / (c.z() - v.z()) * (v - c);
-      if (!world.InBounds(w.head<2>()) || world.SurfaceAt(w.head<2>()) != SurfaceClass::kWater) return;
-      const double d_cw = (w - c).norm(), d_wl = (l.position - w).norm();
-      const double reflectance = FresnelReflectance((c.z() - h) / d_cw, options_.water_refractive_index);
-      Landmark m = l;
-      m.id = kReflectionBit | l.id;
-      m.position = v;
-      m.normal = Eigen::Vector3d(l.normal.x(), l.normal.y(), -l.normal.z());
-      m.texture = l.texture * reflectance;
-      mirrored.push_back(m);
-      reflections.push_back({w, l.position, 2.0 * options_.ripple_slope_sigma * d_wl / (d_cw + d_wl)});
-    };
-    for (int bin = std::max(bin_lo, world.min_stored_bin());
-         bin <= std::min(bin_hi, world.max_stored_bin()); ++bin) {
-      const double z_hi =
-          std::min(K.max_range, World::kScaleStep * f_mean * World::BinScale(bin) / pyr.patch_size);
-      world.ForEachStoredLandmarkNear(bin, c.head<2>(), z_hi * corner_stretch, reflect);
+      h = terrain.Height(w.x(), w.y());
     }
-    // Candidates point into these vectors: consider them only now that they are complete.
-    for (std::size_t k = 0; k < mirrored.size(); ++k)
-      consider_as(mirrored[k], &reflections[k]);
-  }
-  sum.detected = static_cast<int>(detected.size());
-  sum.mean_blur_px = facing > 0 ? blur_total / facing : 0.0;
+    if (!(c.z() > h && l.position.z() > h)) return;
+    const Eigen::Vector3d v(l.position.x(), l.position.y(), 2.0 * h - l.position.z());
+    w = c + (c.z() - h) / (c.z() - v.z()) * (v - c);
+    if (!world_.InBounds(w.head<2>()) || world_.SurfaceAt(w.head<2>()) != SurfaceClass::kWater) return;
+    const double d_cw = (w - c).norm(), d_wl = (l.position - w).norm();
+    const double reflectance = FresnelReflectance((c.z() - h) / d_cw, options_.water_refractive_index);
+    Landmark m = l;
+    m.id = kReflectionBit | l.id;
+    m.position = v;
+    m.normal = Eigen::Vector3d(l.normal.x(), l.normal.y(), -l.normal.z());
+    m.texture = l.texture * reflectance;
+    mirrored_.push_back(m);
+    reflections_.push_back({w, l.position, 2.0 * options_.ripple_slope_sigma * d_wl / (d_cw + d_wl)});
+  });
+}
 
-  // Budget: per level, cells round-robin by decreasing response; occlusion tested lazily.
-  std::vector<std::vector<int>> cells(grid_offset.back());
-  for (int i = 0; i < static_cast<int>(detected.size()); ++i) cells[detected[i].cell].push_back(i);
+// Budget: per level, cells round-robin by decreasing response; occlusion tested lazily.
+std::vector<int> FrameObserver::SelectWithinBudget() {
+  std::vector<std::vector<int>> cells(grids_.offset.back());
+  for (int i = 0; i < static_cast<int>(detected_.size()); ++i) cells[detected_[i].cell].push_back(i);
   for (auto& cell : cells)
     std::sort(cell.begin(), cell.end(), [&](int a, int b) {
-      if (detected[a].response != detected[b].response)
-        return detected[a].response > detected[b].response;
-      return detected[a].landmark->id < detected[b].landmark->id;
+      if (detected_[a].response != detected_[b].response)
+        return detected_[a].response > detected_[b].response;
+      return detected_[a].landmark->id < detected_[b].landmark->id;
     });
+  const std::vector<int>& offset = grids_.offset;
   std::vector<int> kept;
-  for (int o = 0; o < pyr.levels; ++o) {
-    std::vector<std::size_t> next(grid_offset[o + 1] - grid_offset[o], 0);
+  for (int o = 0; o < pyr_.levels; ++o) {
+    std::vector<std::size_t> next(offset[o + 1] - offset[o], 0);
     int taken = 0;
     bool any = true;
-    while (taken < per_level[o] && any) {
+    while (taken < per_level_[o] && any) {
       any = false;
-      for (int g = grid_offset[o]; g < grid_offset[o + 1] && taken < per_level[o]; ++g) {
-        std::size_t& k = next[g - grid_offset[o]];
+      for (int g = offset[o]; g < offset[o + 1] && taken < per_level_[o]; ++g) {
+        std::size_t& k = next[g - offset[o]];
         const std::vector<int>& cell = cells[g];
         while (k < cell.size()) {
-          const Candidate& cand = detected[cell[k++]];
+          const Candidate& cand = detected_[cell[k++]];
           const bool occluded =
               cand.reflection == nullptr
-                  ? world.RayOccluded(c, cand.landmark->position, options_.occlusion_min_step,
-                                      options_.occlusion_end_margin)
-                  : ReflectionOccluded(world, c, *cand.reflection, options_.occlusion_min_step,
+                  ? world_.RayOccluded(c_, cand.landmark->position, options_.occlusion_min_step,
+                                       options_.occlusion_end_margin)
+                  : ReflectionOccluded(world_, c_, *cand.reflection, options_.occlusion_min_step,
                                        options_.occlusion_end_margin);
           if (occluded) {
-            ++sum.occluded;
+            ++summary.occluded;
             continue;
           }
           kept.push_back(cell[k - 1]);
@@ -451,15 +533,23 @@ Observation Observer::Observe(const World& world, const Eigen::Isometry3d& T_wor
       }
     }
   }
+  return kept;
+}
 
-  // Keypoint position, depth and descriptor.
+// Draws per kept feature, in this order: two pixel normals, two ripple normals (reflections
+// only), a disparity normal, then the descriptor's flip seed.
+void FrameObserver::SynthesizeFeatures(const std::vector<int>& kept, FrameRandom& random,
+                                       Observation* out) {
+  std::mt19937_64& rng = random.rng;
+  std::normal_distribution<double>& normal = random.normal;
+  const CameraIntrinsics& K = K_;
   const double fb = options_.depth_focal * options_.depth_baseline;
-  out.frame.features.reserve(kept.size());
-  out.true_ids.reserve(kept.size());
+  out->frame.features.reserve(kept.size());
+  out->true_ids.reserve(kept.size());
   for (int i : kept) {
-    const Candidate& cand = detected[i];
+    const Candidate& cand = detected_[i];
     const Landmark& l = *cand.landmark;
-    const double level_scale = pyr.Scale(cand.octave);
+    const double level_scale = pyr_.Scale(cand.octave);
     Feature f;
     f.octave = cand.octave;
     const std::uint64_t level_salt = 16 + 2 * static_cast<std::uint64_t>(cand.octave);
@@ -481,16 +571,32 @@ Observation Observer::Observe(const World& world, const Eigen::Isometry3d& T_wor
       f.depth = (z >= K.min_range && depth >= K.min_range && depth <= K.max_range) ? depth : 0.0;
     } else {
       f.depth = 0.0;  // no structured-light return from a specular surface
-      ++sum.reflections;
+      ++summary.reflections;
     }
     const double flip = std::min(
         0.5, options_.descriptor_flip + options_.descriptor_flip_blur * cand.blur / options_.blur_half);
     internal::SplitMixStream flips{rng()};
-    f.descriptor = internal::Xor(world.LandmarkDescriptor(l), internal::BernoulliMask(flip, flips));
-    out.frame.features.push_back(f);
-    out.true_ids.push_back(l.id);
+    f.descriptor = internal::Xor(world_.LandmarkDescriptor(l), internal::BernoulliMask(flip, flips));
+    out->frame.features.push_back(f);
+    out->true_ids.push_back(l.id);
   }
-  sum.kept = static_cast<int>(out.frame.features.size());
+  summary.kept = static_cast<int>(out->frame.features.size());
+}
+
+}  // namespace
+
+Observation Observer::Observe(const World& world, const Eigen::Isometry3d& T_world_camera,
+                              const CameraTwist& twist, int frame_index, double time) const {
+  // One random stream per frame; its draw order (see FrameRandom) fixes every record.
+  FrameRandom random{std::mt19937_64(internal::MixSeed(seed_, static_cast<std::uint64_t>(frame_index)))};
+  FrameObserver frame(*this, seed_, world, T_world_camera, twist);
+  frame.DetectCandidates(random);
+  const std::vector<int> kept = frame.SelectWithinBudget();
+  Observation out;
+  out.frame.index = frame_index;
+  out.frame.time = time;
+  frame.SynthesizeFeatures(kept, random, &out);
+  out.summary = frame.summary;
   return out;
 }
 
