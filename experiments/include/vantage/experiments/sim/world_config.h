@@ -1,7 +1,8 @@
 #pragma once
 // World files (configs/worlds/*.yaml): a world plus the robot's baseline trajectory.
 //
-// Schema (every key documented with its default in docs/simulation.md):
+// Schema (every key with its default: WorldFileOptionInfo() below, rendered into
+// docs/simulation.md by `vantage options --markdown --world`):
 //
 //   world:
 //     name: sim1
@@ -9,8 +10,8 @@
 //     bounds: {min: [-25, -18], max: [25, 18]}
 //     background: grass                      # grass | textureless | water
 //     surfaces:
-//       grass: {density: 20.0, texture: [0.5, 1.0]}
-//       textureless: {density: 0.3, texture: [0.05, 0.3]}
+//       grass: {keypoint_density: 3.26, texture: [0.5, 1.0]}
+//       textureless: {keypoint_density: 0.03, texture: [0.05, 0.3]}
 //     terrain: {type: rough, base_height: 0, amplitude: 0.15, wavelength: 6, components: 6,
 //               hills: [{center: [0, 5], height: 1, radius: 1.5}]}
 //     regions:
@@ -18,7 +19,7 @@
 //       - {name: pad, surface: textureless, polygon: [[0, 0], [4, 0], [4, 4]]}
 //     objects:
 //       - {name: oak, type: tree, position: [0, 0], trunk_radius: 0.25, trunk_height: 2.5,
-//          crown_radius: 1.8, density: 20, texture: [0.6, 1.0]}
+//          crown_radius: 1.8, keypoint_density: 3.26, texture: [0.6, 1.0]}
 //       - {name: s1, type: stele, position: [3, 3], size: [1, 0.3, 2], yaw: 0.5}
 //   trajectory:
 //     closed: true
@@ -45,6 +46,7 @@
 #include <vector>
 
 #include "vantage/common/enum_names.h"
+#include "vantage/common/options.h"
 #include "vantage/common/status.h"
 #include "vantage/experiments/sim/trajectory.h"
 #include "vantage/experiments/sim/world.h"
@@ -77,6 +79,28 @@ StatusOr<WorldConfig> LoadWorldConfig(const std::string& path);
 // `source_name` stands in for the file name in error messages.
 StatusOr<WorldConfig> LoadWorldConfigFromString(const std::string& yaml,
                                                 const std::string& source_name);
+
+// One key of a world file as the generated reference shows it.
+struct WorldFileKey {
+  // The key relative to its block (e.g. "descriptor.spread"); the default is the member
+  // initializer the loader starts from. For a list: the type and range of its numbers.
+  OptionInfo info;
+  std::string list;          // a list's shape as written ("[x, y]", "[[x, y], ...]"); empty: scalar
+  std::string default_note;  // shown instead of the default: "required", or what the loader sets
+};
+
+// One YAML block of a world file: the mapping at `path` ("world", "world.terrain",
+// "world.terrain.hills[]" for each item of that list, "world.objects[] (type: tree)" for the
+// items of one type) and the keys the loader reads there, scalars from the block's options
+// schema (Describe()), lists from the loader's structure.
+struct WorldOptionSection {
+  std::string path;
+  std::vector<WorldFileKey> keys;
+};
+
+// Every block and key LoadWorldConfig reads, in file order.
+//   for (const auto& s : WorldFileOptionInfo()) for (const auto& k : s.keys) ... k.info.key
+std::vector<WorldOptionSection> WorldFileOptionInfo();
 
 // Error if any vertex of `path` lies outside the world bounds (the path is piecewise linear and
 // the bounds convex, so checking vertices suffices).
