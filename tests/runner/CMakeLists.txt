@@ -176,6 +176,12 @@ add_test(NAME options_reference_is_current
          COMMAND ${CMAKE_COMMAND} -DVANTAGE=$<TARGET_FILE:vantage>
                  -DDOC=${PROJECT_SOURCE_DIR}/docs/configs.md
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/options_reference_test.cmake)
+# The same for the world-file keys of docs/simulation.md (`vantage options --markdown --world`).
+add_test(NAME world_reference_is_current
+         COMMAND ${CMAKE_COMMAND} -DVANTAGE=$<TARGET_FILE:vantage>
+                 -DDOC=${PROJECT_SOURCE_DIR}/docs/simulation.md "-DMARKER=world reference"
+                 -DEXTRA_ARG=--world
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/options_reference_test.cmake)
 
 # scripts/compare_results.py (the before/after check of a refactoring): formatting and timings
 # are no difference, a changed value is.
