@@ -268,75 +268,14 @@ class OptionSchema {
   OptionSchema& Add(const OptionSpec& spec, T S::*member) {
     Field f;
     f.spec = spec;
-    const OptionSpec sp = f.spec;
     if constexpr (std::is_same_v<T, bool>) {
-      f.type = OptionType::kBool;
-      f.read = [member](S* s, const OptionValue& v) {
-        bool b = false;
-        if (!options_internal::ParseBool(v.text, &b)) {
-          return options_internal::Bad(v, "expected a boolean, got '" + v.text + "'");
-        }
-        s->*member = b;
-        return Status::Ok();
-      };
-      f.show = [member](const S& s) { return std::string(s.*member ? "true" : "false"); };
+      SetBool(member, &f);
     } else if constexpr (std::is_same_v<T, double>) {
-      f.type = OptionType::kReal;
-      f.read = [member, sp](S* s, const OptionValue& v) {
-        double d = 0.0;
-        if (!options_internal::ParseReal(v.text, &d)) {
-          return options_internal::Bad(v, "expected a real number, got '" + v.text + "'");
-        }
-        if (!options_internal::InRange(sp, d)) {
-          return options_internal::Bad(
-              v, v.text + " is out of range " + options_internal::RangeText(sp));
-        }
-        if (sp.zero_is_unlimited && d == 0.0) {
-          s->*member = std::numeric_limits<double>::infinity();
-        } else {
-          s->*member = sp.scale == 1.0 ? d : d * sp.scale;
-        }
-        return Status::Ok();
-      };
-      f.show = [member, sp](const S& s) {
-        const double m = s.*member;
-        if (sp.zero_is_unlimited && std::isinf(m)) return std::string("0");
-        return sp.scale == 1.0 ? options_internal::FormatReal(m)
-                               : options_internal::FormatScaled(m / sp.scale);
-      };
-      f.check = [member, sp](const S& s) { return options_internal::RealProblem(sp, s.*member); };
+      SetReal(member, &f);
     } else if constexpr (std::is_integral_v<T>) {
-      f.type = OptionType::kInt;
-      f.read = [member, sp](S* s, const OptionValue& v) {
-        T i{};
-        if (!options_internal::ParseInteger(v.text, &i)) {
-          return options_internal::Bad(
-              v, std::string(std::is_signed_v<T> ? "expected an integer" : "expected a non-negative integer") +
-                     ", got '" + v.text + "'");
-        }
-        if (!options_internal::InRange(sp, static_cast<double>(i))) {
-          return options_internal::Bad(
-              v, v.text + " is out of range " + options_internal::RangeText(sp));
-        }
-        s->*member = i;
-        return Status::Ok();
-      };
-      f.show = [member](const S& s) { return std::to_string(s.*member); };
-      f.check = [member, sp](const S& s) {
-        return options_internal::InRange(sp, static_cast<double>(s.*member))
-                   ? std::string()
-                   : "is out of range " + options_internal::RangeText(sp);
-      };
+      SetInteger(member, &f);
     } else if constexpr (NamedEnum<T>) {
-      f.type = OptionType::kString;
-      f.choices = NameList<T>(" | ");
-      f.read = [member](S* s, const OptionValue& v) {
-        const std::optional<T> e = Parse<T>(v.text);
-        if (!e) return options_internal::Bad(v, "'" + v.text + "' is not one of: " + NameList<T>());
-        s->*member = *e;
-        return Status::Ok();
-      };
-      f.show = [member](const S& s) { return std::string(Name(s.*member)); };
+      SetEnum(member, &f);
     } else {
       static_assert(std::is_same_v<T, std::string>, "unsupported option type");
       f.type = OptionType::kString;
@@ -477,6 +416,84 @@ class OptionSchema {
   const std::vector<Requirement>& requirements() const { return requirements_; }
 
  private:
+  // The parse, show and check functions of one field type (Add).
+  static void SetBool(bool S::*member, Field* f) {
+    f->type = OptionType::kBool;
+    f->read = [member](S* s, const OptionValue& v) {
+      bool b = false;
+      if (!options_internal::ParseBool(v.text, &b)) {
+        return options_internal::Bad(v, "expected a boolean, got '" + v.text + "'");
+      }
+      s->*member = b;
+      return Status::Ok();
+    };
+    f->show = [member](const S& s) { return std::string(s.*member ? "true" : "false"); };
+  }
+  static void SetReal(double S::*member, Field* f) {
+    const OptionSpec sp = f->spec;
+    f->type = OptionType::kReal;
+    f->read = [member, sp](S* s, const OptionValue& v) {
+      double d = 0.0;
+      if (!options_internal::ParseReal(v.text, &d)) {
+        return options_internal::Bad(v, "expected a real number, got '" + v.text + "'");
+      }
+      if (!options_internal::InRange(sp, d)) {
+        return options_internal::Bad(
+            v, v.text + " is out of range " + options_internal::RangeText(sp));
+      }
+      if (sp.zero_is_unlimited && d == 0.0) {
+        s->*member = std::numeric_limits<double>::infinity();
+      } else {
+        s->*member = sp.scale == 1.0 ? d : d * sp.scale;
+      }
+      return Status::Ok();
+    };
+    f->show = [member, sp](const S& s) {
+      const double m = s.*member;
+      if (sp.zero_is_unlimited && std::isinf(m)) return std::string("0");
+      return sp.scale == 1.0 ? options_internal::FormatReal(m)
+                             : options_internal::FormatScaled(m / sp.scale);
+    };
+    f->check = [member, sp](const S& s) { return options_internal::RealProblem(sp, s.*member); };
+  }
+  template <typename T>
+  static void SetInteger(T S::*member, Field* f) {
+    const OptionSpec sp = f->spec;
+    f->type = OptionType::kInt;
+    f->read = [member, sp](S* s, const OptionValue& v) {
+      T i{};
+      if (!options_internal::ParseInteger(v.text, &i)) {
+        return options_internal::Bad(
+            v, std::string(std::is_signed_v<T> ? "expected an integer" : "expected a non-negative integer") +
+                   ", got '" + v.text + "'");
+      }
+      if (!options_internal::InRange(sp, static_cast<double>(i))) {
+        return options_internal::Bad(
+            v, v.text + " is out of range " + options_internal::RangeText(sp));
+      }
+      s->*member = i;
+      return Status::Ok();
+    };
+    f->show = [member](const S& s) { return std::to_string(s.*member); };
+    f->check = [member, sp](const S& s) {
+      return options_internal::InRange(sp, static_cast<double>(s.*member))
+                 ? std::string()
+                 : "is out of range " + options_internal::RangeText(sp);
+    };
+  }
+  template <typename T>
+  static void SetEnum(T S::*member, Field* f) {
+    f->type = OptionType::kString;
+    f->choices = NameList<T>(" | ");
+    f->read = [member](S* s, const OptionValue& v) {
+      const std::optional<T> e = Parse<T>(v.text);
+      if (!e) return options_internal::Bad(v, "'" + v.text + "' is not one of: " + NameList<T>());
+      s->*member = *e;
+      return Status::Ok();
+    };
+    f->show = [member](const S& s) { return std::string(Name(s.*member)); };
+  }
+
   // "key 'a' = 1: " or "keys 'a' = 1, 'b' = 2: " (empty for a requirement without keys), the
   // keys as `source` spells them (when given); *where is the first set key's origin.
   std::string KeysText(const Requirement& r, const OptionSource* source, const S& s,
