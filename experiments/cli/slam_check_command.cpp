@@ -15,6 +15,7 @@ void RegisterSlamCheckCommand(CLI::App& app, ExitCode& exit_code) {
     std::string config;
     SlamCheckOptions options;
     std::string cases;
+    std::string backends;
     std::vector<std::string> overrides;
   };
   auto args = std::make_shared<Args>();
@@ -32,6 +33,9 @@ void RegisterSlamCheckCommand(CLI::App& app, ExitCode& exit_code) {
                   "comma-separated subset of forward,pitched_down,backward,yaw_sine,half_water,"
                   "water_dominated "
                   "(default: all)");
+  cmd->add_option("--backends", args->backends,
+                  "sensing check: run the cases through each camera backend, comma-separated "
+                  "camera.model values (features,images), and print them side by side");
   cmd->add_option("--set", args->overrides, "override a config key: key.path=value (repeatable)");
   cmd->callback([args, &exit_code] {
     if (!args->cases.empty()) {
@@ -43,6 +47,21 @@ void RegisterSlamCheckCommand(CLI::App& app, ExitCode& exit_code) {
     if (!config.ok()) {
       std::cerr << "vantage slam-check: " << config.status().message() << "\n";
       exit_code.value = 2;
+      return;
+    }
+    if (!args->backends.empty()) {
+      std::vector<std::string> backends;
+      std::stringstream ss(args->backends);
+      for (std::string b; std::getline(ss, b, ',');) backends.push_back(b);
+      StatusOr<std::vector<SensingCheckRow>> rows =
+          RunSensingCheck(*config, args->options, backends);
+      if (!rows.ok()) {
+        std::cerr << "vantage slam-check: " << rows.status().message() << "\n";
+        exit_code.value = rows.status().code() == StatusCode::kInvalidArgument ? 2 : 1;
+        return;
+      }
+      std::cout << FormatSensingCheck(*rows);
+      exit_code.value = 0;
       return;
     }
     StatusOr<std::vector<SlamCheckResult>> r = RunSlamCheck(*config, args->options);

@@ -186,20 +186,90 @@ StatusOr<std::vector<SlamCheckResult>> RunSlamCheck(const Config& config,
   return out;
 }
 
+namespace {
+
+constexpr const char* kResultColumns =
+    "frames\ttracked\tlost_at_m\tfeatures\tinliers\tsegments\tdrift_mean_%\tdrift_rmse_%"
+    "\tape_rmse_m";
+
+// The columns after the name(s), tab separated.
+void WriteResult(const SlamCheckResult& r, std::ostream& os) {
+  os << std::fixed << r.frames << '\t' << r.tracked_frames << '\t';
+  if (r.lost)
+    os << std::setprecision(1) << r.lost_at;
+  else
+    os << "-";
+  os << '\t' << std::setprecision(0) << r.mean_features << '\t' << r.mean_inliers << '\t'
+     << r.segments << '\t' << std::setprecision(2) << r.drift_mean << '\t' << r.drift_rmse
+     << '\t' << std::setprecision(3) << r.ape_rmse << '\n';
+}
+
+}  // namespace
+
 std::string FormatSlamCheck(const std::vector<SlamCheckResult>& results) {
   std::ostringstream os;
-  os << "case\tframes\ttracked\tlost_at_m\tfeatures\tinliers\tsegments\tdrift_mean_%\tdrift_rmse_%"
-        "\tape_rmse_m\n";
-  os << std::fixed;
+  os << "case\t" << kResultColumns << "\n";
   for (const SlamCheckResult& r : results) {
-    os << r.name << '\t' << r.frames << '\t' << r.tracked_frames << '\t';
-    if (r.lost)
-      os << std::setprecision(1) << r.lost_at;
-    else
-      os << "-";
-    os << '\t' << std::setprecision(0) << r.mean_features << '\t' << r.mean_inliers << '\t'
-       << r.segments << '\t' << std::setprecision(2) << r.drift_mean << '\t' << r.drift_rmse
-       << '\t' << std::setprecision(3) << r.ape_rmse << '\n';
+    os << r.name << '\t';
+    WriteResult(r, os);
+  }
+  return os.str();
+}
+
+StatusOr<std::vector<SensingCheckRow>> RunSensingCheck(const Config& config,
+                                                       const SlamCheckOptions& options,
+                                                       const std::vector<std::string>& backends) {
+  if (backends.empty()) return Status::InvalidArgument("sensing-check: no backend given");
+  std::vector<SensingCheckRow> rows;
+  for (const std::string& backend : backends) {
+    Config c = config;
+    VANTAGE_RETURN_IF_ERROR(c.Set("camera.model=" + backend));
+    StatusOr<std::vector<SlamCheckResult>> r = RunSlamCheck(c, options);
+    if (!r.ok()) return r.status();
+    for (SlamCheckResult& result : *r) rows.push_back({backend, std::move(result)});
+  }
+  return rows;
+}
+
+std::string FormatSensingCheck(const std::vector<SensingCheckRow>& rows) {
+  std::ostringstream os;
+  os << "case\tbackend\t" << kResultColumns << "\n";
+  std::vector<std::string> cases;
+  for (const SensingCheckRow& row : rows) {
+    if (std::find(cases.begin(), cases.end(), row.result.name) == cases.end()) {
+      cases.push_back(row.result.name);
+    }
+  }
+  for (const std::string& name : cases) {
+    for (const SensingCheckRow& row : rows) {
+      if (row.result.name != name) continue;
+      os << name << '\t' << row.backend << '\t';
+      WriteResult(row.result, os);
+    }
+  }
+  // Ratios to the first backend (e.g. images/features), per case.
+  os << "\ncase\tratio\tfeatures\tinliers\n" << std::setprecision(2);
+  for (const std::string& name : cases) {
+    const SensingCheckRow* first = nullptr;
+    for (const SensingCheckRow& row : rows) {
+      if (row.result.name != name) continue;
+      if (first == nullptr) {
+        first = &row;
+        continue;
+      }
+      const auto ratio = [&os](double a, double b) {
+        if (b > 0.0) {
+          os << a / b;
+        } else {
+          os << "-";  // nothing tracked with the first backend
+        }
+      };
+      os << name << '\t' << row.backend << '/' << first->backend << '\t';
+      ratio(row.result.mean_features, first->result.mean_features);
+      os << '\t';
+      ratio(row.result.mean_inliers, first->result.mean_inliers);
+      os << '\n';
+    }
   }
   return os.str();
 }

@@ -91,6 +91,12 @@ add_test(NAME slam_check_cli_bad_case
          COMMAND sh -c "\"$0\" slam-check --cases sideways; echo exit=$?" $<TARGET_FILE:vantage>)
 set_tests_properties(slam_check_cli_bad_case PROPERTIES
   PASS_REGULAR_EXPRESSION "unknown case 'sideways'[^\n]*\nexit=2")
+# The sensing check: both backends side by side, then the ratio line.
+add_test(NAME slam_check_cli_backends
+         COMMAND vantage slam-check --backends features,images --length 3 --segment 1.5
+                 --cases forward)
+set_tests_properties(slam_check_cli_backends PROPERTIES
+  PASS_REGULAR_EXPRESSION "case\tbackend\tframes[^\n]*\nforward\tfeatures\t[^\n]*\nforward\timages\t[^\n]*\n\ncase\tratio\tfeatures\tinliers\nforward\timages/features\t")
 # Progress (issue 17): in a log (stderr not a terminal) one line per finished run with the ETA
 # and no carriage returns; on a terminal (script(1) provides one) the redrawn progress line
 # with runs done / total and frames/s.

@@ -52,5 +52,36 @@ TEST(SlamCheck, BadOptionsAreErrors) {
   EXPECT_FALSE(RunSlamCheck(*c, o).ok());
 }
 
+// sensing-check: the same case through both camera backends, side by side (issue 14).
+TEST(SensingCheck, RunsTheCaseThroughEachBackendWithTheSamePoses) {
+  StatusOr<Config> c = LoadExperimentConfig("", {});
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  SlamCheckOptions o;
+  o.length = 8.0;  // short: the images backend renders every frame
+  o.segment = 4.0;
+  o.cases = {"forward"};
+  StatusOr<std::vector<SensingCheckRow>> rows = RunSensingCheck(*c, o, {"features", "images"});
+  ASSERT_TRUE(rows.ok()) << rows.status().ToString();
+  ASSERT_EQ(rows->size(), 2u);
+  const SlamCheckResult& features = (*rows)[0].result;
+  const SlamCheckResult& images = (*rows)[1].result;
+  EXPECT_EQ((*rows)[0].backend, "features");
+  EXPECT_EQ((*rows)[1].backend, "images");
+  // The same path and frame rate: the same number of frames, both tracked throughout.
+  EXPECT_EQ(features.frames, images.frames);
+  EXPECT_FALSE(features.lost);
+  EXPECT_FALSE(images.lost);
+  // Rendered grass through OpenCV ORB fills most of the 1000-feature budget (issue 14: >= 500).
+  EXPECT_GE(images.mean_features, 500.0);
+  const std::string table = FormatSensingCheck(*rows);
+  EXPECT_NE(table.find("case\tbackend\tframes"), std::string::npos) << table;
+  EXPECT_NE(table.find("forward\timages/features\t"), std::string::npos) << table;
+  // A backend that is not a camera.model value names the key.
+  StatusOr<std::vector<SensingCheckRow>> bad = RunSensingCheck(*c, o, {"pixels"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("camera.model"), std::string::npos)
+      << bad.status().message();
+}
+
 }  // namespace
 }  // namespace vantage

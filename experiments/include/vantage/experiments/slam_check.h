@@ -57,4 +57,21 @@ StatusOr<std::vector<SlamCheckResult>> RunSlamCheck(const Config& config,
 // One line per case, tab separated, with a header.
 std::string FormatSlamCheck(const std::vector<SlamCheckResult>& results);
 
+// sensing-check (issue 14): the same cases, poses and seed through each camera backend
+// (camera.model: features, the fast feature-level model, and images, rendered frames through
+// OpenCV ORB), so that the feature model can be compared with real detection and matching:
+//   StatusOr<std::vector<SensingCheckRow>> r =
+//       RunSensingCheck(*config, SlamCheckOptions{}, {"features", "images"});
+struct SensingCheckRow {
+  std::string backend;  // the camera.model value
+  SlamCheckResult result;
+};
+// Each backend name must be a camera.model value (an error names the key otherwise).
+StatusOr<std::vector<SensingCheckRow>> RunSensingCheck(const Config& config,
+                                                       const SlamCheckOptions& options,
+                                                       const std::vector<std::string>& backends);
+// One line per case and backend (the FormatSlamCheck columns after `case` and `backend`),
+// then per case the ratio of each later backend's mean features and inliers to the first's.
+std::string FormatSensingCheck(const std::vector<SensingCheckRow>& rows);
+
 }  // namespace vantage
