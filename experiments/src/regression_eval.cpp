@@ -41,45 +41,7 @@ std::string FormatDouble(double v) {
 
 }  // namespace
 
-bool RegressionEvalOptions::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& m) {
-    if (error != nullptr) *error = m;
-    return false;
-  };
-  if (distances.empty()) return fail("regression.distances must not be empty");
-  for (double d : distances) {
-    if (!(d >= 0.0) || !std::isfinite(d)) return fail("regression.distances must be >= 0 [m]");
-  }
-  if (degrees.empty()) return fail("regression.degrees must not be empty");
-  if (intervals_deg.empty()) return fail("regression.intervals_deg must not be empty");
-  if (!(dense_step > 0.0) || !std::isfinite(dense_step))
-    return fail("regression.dense_step must be > 0");
-  if (!sampling.IsValid(error) || !gain.IsValid(error)) return false;
-  if (!(radius >= 0.0) || !std::isfinite(radius)) return fail("regression.radius must be >= 0");
-  if (!(theta_range > 0.0 && theta_range <= std::numbers::pi + kCountSlack)) {
-    return fail("regression.theta_range_deg must be in (0, 180]");
-  }
-  for (double iv : intervals_deg) {
-    if (!(iv > 0.0) || !std::isfinite(iv)) return fail("regression.intervals_deg must be > 0");
-    const int samples =
-        CirclesWithStep(sampling, iv * kDegToRad, theta_range).points_per_circle();
-    for (int n : degrees) {
-      if (n < 1) return fail("regression.degrees must be >= 1 (got " + std::to_string(n) + ")");
-      if (samples < n + 1) {
-        return fail("regression.degrees: degree " + std::to_string(n) + " needs " +
-                    std::to_string(n + 1) + " samples, interval " + FormatDouble(iv) + "° gives " +
-                    std::to_string(samples));
-      }
-    }
-  }
-  return true;
-}
-
-namespace {
-
-// The scalar keys of the evaluation; sampling.* and gain.* are the planners' declarations
-// (planner_options.h), so both read them with the same ranges and requirements.
-const OptionSchema<RegressionEvalOptions>& RegressionSchema() {
+const OptionSchema<RegressionEvalOptions>& RegressionEvalOptions::Schema() {
   using O = RegressionEvalOptions;
   static const OptionSchema<O> s =
       OptionSchema<O>()
@@ -99,11 +61,44 @@ const OptionSchema<RegressionEvalOptions>& RegressionSchema() {
                 .doc = "qr (scaled Vandermonde, stable) or normal (Eq. 16 as written)"},
                &O::fit)
           .Include(&O::sampling, SamplingOptions::Schema())
-          .Include(&O::gain, GainOptions::Schema());
+          .Include(&O::gain, GainOptions::Schema())
+          // The lists (read by ReadRegressionEvalOptions, not declared above).
+          .Require({"regression.distances"},
+                   "must be a non-empty list of finite distances >= 0 [m]", [](const O& o) {
+                     return !o.distances.empty() &&
+                            std::all_of(o.distances.begin(), o.distances.end(),
+                                        [](double d) { return d >= 0.0 && std::isfinite(d); });
+                   })
+          .Require({"regression.degrees"}, "must be a non-empty list of degrees >= 1",
+                   [](const O& o) {
+                     return !o.degrees.empty() && std::all_of(o.degrees.begin(), o.degrees.end(),
+                                                              [](int n) { return n >= 1; });
+                   })
+          .Require({"regression.intervals_deg"},
+                   "must be a non-empty list of finite intervals > 0 [deg]",
+                   [](const O& o) {
+                     return !o.intervals_deg.empty() &&
+                            std::all_of(o.intervals_deg.begin(), o.intervals_deg.end(),
+                                        [](double iv) { return iv > 0.0 && std::isfinite(iv); });
+                   })
+          .Require({"regression.degrees", "regression.intervals_deg"},
+                   "a degree n needs n + 1 samples at each interval Δ: 2⌊A/Δ⌋ + 1 with A = "
+                   "min(N_SP/2·Δθ, regression.theta_range_deg)",
+                   [](const O& o) {
+                     // Checked only on lists the rules above accept.
+                     if (o.degrees.empty() || o.intervals_deg.empty()) return true;
+                     const int max_degree = *std::max_element(o.degrees.begin(), o.degrees.end());
+                     for (double iv : o.intervals_deg) {
+                       if (!(iv > 0.0) || !std::isfinite(iv)) return true;
+                       const int samples =
+                           CirclesWithStep(o.sampling, iv * kDegToRad, o.theta_range)
+                               .points_per_circle();
+                       if (samples < max_degree + 1) return false;
+                     }
+                     return true;
+                   });
   return s;
 }
-
-}  // namespace
 
 StatusOr<RegressionEvalOptions> ReadRegressionEvalOptions(const Config& c) {
   RegressionEvalOptions o;
@@ -128,14 +123,9 @@ StatusOr<RegressionEvalOptions> ReadRegressionEvalOptions(const Config& c) {
   StatusOr<std::string> circles = c.GetChoice("regression.circles", {"middle", "all"});
   if (!circles.ok()) return circles.status();
   o.all_circles = *circles == "all";
-  VANTAGE_RETURN_IF_ERROR(RegressionSchema().Read(c, &o));
+  // The schema's rules check the lists with the scalars, naming the keys and where they were set.
+  VANTAGE_RETURN_IF_ERROR(RegressionEvalOptions::Schema().Read(c, &o));
   o.gain.normalization = GainNormalization::kNone;  // normalised per circle below
-  // What the schema does not check: the lists (intervals > 0, enough samples per degree).
-  std::string problem;
-  if (!o.IsValid(&problem)) {
-    return Status::InvalidArgument(c.Where("regression.degrees") + ": keys 'regression.degrees', "
-                                   "'regression.intervals_deg': " + problem);
-  }
   return o;
 }
 

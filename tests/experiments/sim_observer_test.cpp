@@ -121,7 +121,17 @@ TEST(SimObserver, DepthScaleErrorScalesEveryDepthAndNothingElse) {
   bad.depth_scale_error = -0.5;
   std::string why;
   EXPECT_FALSE(bad.IsValid(&why));
-  EXPECT_NE(why.find("depth_scale_error"), std::string::npos) << why;
+  EXPECT_EQ(why, "key 'camera.depth_scale_error' = -0.5 is out of range [-0.49, 0.49]");
+  // A member no key sets: its rule, named.
+  bad = Ideal();
+  bad.occlusion_min_step = 0.0;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_EQ(why, "ObserverOptions::occlusion_min_step must be finite and > 0");
+  bad = Ideal();
+  bad.intrinsics.min_range = bad.intrinsics.max_range;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_EQ(why, "key 'camera.max_range' = 10: ObserverOptions::intrinsics needs 0 <= min_range < "
+                 "max_range");
 }
 
 TEST(SimObserver, FresnelReflectanceOfWaterAgainstClosedForms) {

@@ -164,7 +164,21 @@ TEST(SimSimulator, RejectsPathsOutsideTheWorld) {
   EXPECT_NE(sim.status().message().find("leaves the world bounds"), std::string::npos);
   SimulatorOptions bad;
   bad.camera_rate = 0.0;
-  EXPECT_FALSE(Simulator::Create(&sc.world, sc.config.baseline, bad).ok());
+  sim = Simulator::Create(&sc.world, sc.config.baseline, bad);
+  ASSERT_FALSE(sim.ok());
+  EXPECT_EQ(sim.status().message(), "simulator: key 'camera.rate' = 0 is out of range [1, 100]");
+  // Within the key's range but above the gimbal's control rate of this struct.
+  bad = SimulatorOptions{};
+  bad.gimbal.control_rate = 50.0;
+  bad.camera_rate = 60.0;
+  std::string why;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_EQ(why, "key 'camera.rate' = 60: must not exceed the gimbal's control rate (one frame "
+                 "per step)");
+  bad = SimulatorOptions{};
+  bad.robot.wheelbase = -1.0;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_EQ(why, "RobotOptions::wheelbase and track_width must be finite and > 0");
 }
 
 }  // namespace

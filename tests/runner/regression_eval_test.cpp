@@ -175,7 +175,12 @@ TEST(RegressionEval, RadiusAndThetaRangeOptions) {
   bad.theta_range = 4.0;
   std::string why;
   EXPECT_FALSE(bad.IsValid(&why));
-  EXPECT_NE(why.find("theta_range_deg"), std::string::npos);
+  EXPECT_EQ(why, "key 'regression.theta_range_deg' = 229.183118052 is out of range [1, 180]");
+  bad = o;
+  bad.intervals_deg = {20.0, -3.0};
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_EQ(why, "key 'regression.intervals_deg': must be a non-empty list of finite intervals > 0 "
+                 "[deg]");
   StatusOr<Config> c = LoadExperimentConfig("", {"regression.theta_range_deg=0"});
   ASSERT_TRUE(c.ok());
   const StatusOr<RegressionEvalOptions> r = ReadRegressionEvalOptions(*c);

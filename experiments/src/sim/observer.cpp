@@ -44,11 +44,6 @@ bool ReflectionOccluded(const World& world, const Eigen::Vector3d& camera, const
   return world.RayOccluded(r.mirror_point + end_margin / length * leg, r.source, min_step, end_margin);
 }
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
-
 bool Positive(double x) {
   return std::isfinite(x) && x > 0.0;
 }
@@ -106,42 +101,100 @@ Frustum MakeFrustum(const CameraIntrinsics& K, const Eigen::Isometry3d& T_wc) {
 
 }  // namespace
 
-bool ObserverOptions::IsValid(std::string* error) const {
-  const CameraIntrinsics& k = intrinsics;
-  if (k.width <= 0 || k.height <= 0) return Fail(error, "intrinsics: width/height must be > 0");
-  if (!Positive(k.fx) || !Positive(k.fy) || !std::isfinite(k.cx) || !std::isfinite(k.cy))
-    return Fail(error, "intrinsics: fx, fy must be > 0 and cx, cy finite");
-  if (!Positive(k.max_range) || !(k.min_range >= 0.0) || !(k.min_range < k.max_range))
-    return Fail(error, "intrinsics: need 0 <= min_range < max_range");
-  if (pyramid.levels < 1 || pyramid.levels > 32) return Fail(error, "pyramid.levels must be in [1, 32]");
-  if (!(pyramid.scale_factor > 1.0) || !std::isfinite(pyramid.scale_factor))
-    return Fail(error, "pyramid.scale_factor must be > 1");
-  if (!Positive(pyramid.patch_size)) return Fail(error, "pyramid.patch_size must be > 0");
-  if (!NonNegative(exposure_time)) return Fail(error, "exposure_time must be >= 0");
-  if (!NonNegative(viewing_angle_exponent))
-    return Fail(error, "viewing_angle_exponent must be >= 0");
-  if (!Positive(blur_half)) return Fail(error, "blur_half must be > 0");
-  if (max_features < pyramid.levels) return Fail(error, "max_features must be >= pyramid.levels");
-  if (!NonNegative(pixel_noise_persistent) || !NonNegative(pixel_noise_frame))
-    return Fail(error, "pixel noise must be >= 0");
-  if (!Positive(depth_focal) || !Positive(depth_baseline))
-    return Fail(error, "depth_focal and depth_baseline must be > 0");
-  if (!NonNegative(disparity_step) || !NonNegative(disparity_noise_persistent) ||
-      !NonNegative(disparity_noise_frame))
-    return Fail(error, "disparity step and noise must be >= 0");
-  if (!(depth_scale_error > -0.5 && depth_scale_error < 0.5))
-    return Fail(error, "depth_scale_error must be in (-0.5, 0.5)");
-  if (!(descriptor_flip >= 0.0 && descriptor_flip <= 0.5) || !NonNegative(descriptor_flip_blur))
-    return Fail(error, "descriptor_flip must be in [0, 0.5] and descriptor_flip_blur >= 0");
-  if (!(detection_repeatability >= 0.0 && detection_repeatability <= 1.0))
-    return Fail(error, "detection_repeatability must be in [0, 1]");
-  if (!(water_refractive_index >= 1.0) || !std::isfinite(water_refractive_index))
-    return Fail(error, "water_refractive_index must be >= 1");
-  if (!NonNegative(ripple_slope_sigma) || ripple_slope_sigma > 1.0)
-    return Fail(error, "ripple_slope_sigma must be in [0, 1] rad");
-  if (!Positive(occlusion_min_step)) return Fail(error, "occlusion_min_step must be > 0");
-  if (!NonNegative(occlusion_end_margin)) return Fail(error, "occlusion_end_margin must be >= 0");
-  return true;
+const OptionSchema<ObserverOptions>& ObserverOptions::Schema() {
+  using O = ObserverOptions;
+  // Feature pyramids deeper than this are not ORB's (ORB-SLAM2 uses 8 levels; 1.2^32 ≈ 340).
+  constexpr int kMaxPyramidLevels = 32;
+  static const OptionSchema<CameraIntrinsics> intrinsics = OptionSchema<CameraIntrinsics>().Add(
+      {.key = "camera.max_range", .unit = "m", .doc = "maximum sensor range (Table I)", .lo = 0.5,
+       .hi = 100.0},
+      &CameraIntrinsics::max_range);
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Include(&O::intrinsics, intrinsics)
+          .Add({.key = "camera.max_features", .doc = "features per frame (ORB-SLAM2's nFeatures)",
+                .lo = 10, .hi = 100000},
+               &O::max_features)
+          .Add({.key = "camera.pixel_noise_persistent", .unit = "px",
+                .doc = "keypoint noise fixed per landmark and level (× 1.2^level)", .lo = 0.0,
+                .hi = 100.0},
+               &O::pixel_noise_persistent)
+          .Add({.key = "camera.pixel_noise_frame", .unit = "px",
+                .doc = "keypoint noise fresh per frame (× 1.2^level)", .lo = 0.0, .hi = 100.0},
+               &O::pixel_noise_frame)
+          .Add({.key = "camera.disparity_noise_persistent", .unit = "px",
+                .doc = "Kinect-type disparity noise fixed per landmark", .lo = 0.0, .hi = 10.0},
+               &O::disparity_noise_persistent)
+          .Add({.key = "camera.disparity_noise_frame", .unit = "px",
+                .doc = "disparity noise fresh per frame", .lo = 0.0, .hi = 10.0},
+               &O::disparity_noise_frame)
+          .Add({.key = "camera.disparity_step", .unit = "px",
+                .doc = "disparity quantisation (Kinect: 1/8 px); 0 = none", .lo = 0.0, .hi = 10.0},
+               &O::disparity_step)
+          .Add({.key = "camera.depth_scale_error",
+                .doc = "reported/true depth − 1, unknown to the estimator", .lo = -0.49, .hi = 0.49},
+               &O::depth_scale_error)
+          .Add({.key = "camera.water_reflections",
+                .doc = "object landmarks mirrored in water (Fresnel contrast, no depth)"},
+               &O::water_reflections)
+          .Add({.key = "camera.ripple_slope_sigma", .unit = "rad",
+                .doc = "per-axis water surface slope of the reflection jitter", .lo = 0.0, .hi = 1.0},
+               &O::ripple_slope_sigma)
+          .Add({.key = "camera.descriptor_flip",
+                .doc = "per-bit flip probability of an observed ORB descriptor", .lo = 0.0, .hi = 0.5},
+               &O::descriptor_flip)
+          .Add({.key = "camera.descriptor_flip_blur",
+                .doc = "added flip probability per 3 px of motion blur", .lo = 0.0, .hi = 10.0},
+               &O::descriptor_flip_blur)
+          .Add({.key = "camera.exposure_time", .unit = "s", .doc = "sets motion blur", .lo = 0.0,
+                .hi = 0.2},
+               &O::exposure_time)
+          .Add({.key = "camera.detection_repeatability",
+                .doc = "correlation of a landmark's detection across frames", .lo = 0.0, .hi = 1.0},
+               &O::detection_repeatability)
+          .Require({"camera.max_range"},
+                   "ObserverOptions::intrinsics needs 0 <= min_range < max_range", [](const O& o) {
+                     return o.intrinsics.min_range >= 0.0 &&
+                            o.intrinsics.min_range < o.intrinsics.max_range;
+                   })
+          .Require({"camera.max_features"}, "must be >= ObserverOptions::pyramid.levels",
+                   [](const O& o) { return o.max_features >= o.pyramid.levels; })
+          // Members no key sets one-to-one: the intrinsics camera.width/height/fov_*_deg derive
+          // (ReadSettings), the pyramid, and the models' constants.
+          .Require({}, "ObserverOptions::intrinsics: width/height must be > 0",
+                   [](const O& o) { return o.intrinsics.width > 0 && o.intrinsics.height > 0; })
+          .Require({}, "ObserverOptions::intrinsics: fx, fy must be > 0 and cx, cy finite",
+                   [](const O& o) {
+                     const CameraIntrinsics& k = o.intrinsics;
+                     return Positive(k.fx) && Positive(k.fy) && std::isfinite(k.cx) &&
+                            std::isfinite(k.cy);
+                   })
+          .Require({}, "ObserverOptions::pyramid.levels must be in [1, 32]",
+                   [](const O& o) {
+                     return o.pyramid.levels >= 1 && o.pyramid.levels <= kMaxPyramidLevels;
+                   })
+          .Require({}, "ObserverOptions::pyramid.scale_factor must be finite and > 1",
+                   [](const O& o) {
+                     return o.pyramid.scale_factor > 1.0 && std::isfinite(o.pyramid.scale_factor);
+                   })
+          .Require({}, "ObserverOptions::pyramid.patch_size must be finite and > 0",
+                   [](const O& o) { return Positive(o.pyramid.patch_size); })
+          .Require({}, "ObserverOptions::viewing_angle_exponent must be finite and >= 0",
+                   [](const O& o) { return NonNegative(o.viewing_angle_exponent); })
+          .Require({}, "ObserverOptions::blur_half must be finite and > 0",
+                   [](const O& o) { return Positive(o.blur_half); })
+          .Require({}, "ObserverOptions::depth_focal and depth_baseline must be finite and > 0",
+                   [](const O& o) { return Positive(o.depth_focal) && Positive(o.depth_baseline); })
+          .Require({}, "ObserverOptions::water_refractive_index must be finite and >= 1",
+                   [](const O& o) {
+                     return o.water_refractive_index >= 1.0 &&
+                            std::isfinite(o.water_refractive_index);
+                   })
+          .Require({}, "ObserverOptions::occlusion_min_step must be finite and > 0",
+                   [](const O& o) { return Positive(o.occlusion_min_step); })
+          .Require({}, "ObserverOptions::occlusion_end_margin must be finite and >= 0",
+                   [](const O& o) { return NonNegative(o.occlusion_end_margin); });
+  return s;
 }
 
 std::vector<int> ObserverOptions::FeaturesPerLevel() const {

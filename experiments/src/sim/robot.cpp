@@ -15,24 +15,29 @@ constexpr double kVibrationRatios[3] = {1.0, 1.7, 2.9};
 constexpr double kVibrationJitter = 0.1;  // ±10 % seeded frequency jitter
 constexpr double kMinChord = 1e-9;        // [m], below: fall back to the segment tangent
 
-bool Fail(std::string* error, const char* message) {
-  if (error) *error = message;
-  return false;
-}
+bool Positive(double x) { return x > 0.0 && std::isfinite(x); }
 }  // namespace
 
-bool RobotOptions::IsValid(std::string* error) const {
-  if (!(speed > 0.0) || !std::isfinite(speed)) return Fail(error, "speed must be > 0");
-  if (!std::isfinite(base_height)) return Fail(error, "base_height must be finite");
-  if (!(wheelbase > 0.0) || !(track_width > 0.0) || !std::isfinite(wheelbase + track_width))
-    return Fail(error, "wheelbase and track_width must be > 0");
-  if (!(heading_smoothing_distance > 0.0) || !std::isfinite(heading_smoothing_distance))
-    return Fail(error, "heading_smoothing_distance must be > 0");
-  if (!(vibration_amplitude >= 0.0) || !std::isfinite(vibration_amplitude))
-    return Fail(error, "vibration_amplitude must be >= 0");
-  if (!(vibration_frequency > 0.0) || !std::isfinite(vibration_frequency))
-    return Fail(error, "vibration_frequency must be > 0");
-  return true;
+const OptionSchema<RobotOptions>& RobotOptions::Schema() {
+  using O = RobotOptions;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "robot.speed", .unit = "m/s", .doc = "base speed along the path", .lo = 0.05,
+                .hi = 20.0},
+               &O::speed)
+          .Add({.key = "robot.vibration_amplitude", .unit = "rad",
+                .doc = "base angular vibration amplitude (not in the paper)", .lo = 0.0, .hi = 0.5},
+               &O::vibration_amplitude)
+          // The chassis geometry and vibration frequency have no keys.
+          .Require({}, "RobotOptions::base_height must be finite",
+                   [](const O& o) { return std::isfinite(o.base_height); })
+          .Require({}, "RobotOptions::wheelbase and track_width must be finite and > 0",
+                   [](const O& o) { return Positive(o.wheelbase) && Positive(o.track_width); })
+          .Require({}, "RobotOptions::heading_smoothing_distance must be finite and > 0",
+                   [](const O& o) { return Positive(o.heading_smoothing_distance); })
+          .Require({}, "RobotOptions::vibration_frequency must be finite and > 0",
+                   [](const O& o) { return Positive(o.vibration_frequency); });
+  return s;
 }
 
 Robot::Robot(const Polyline* path, const HeightField* terrain, const RobotOptions& options,

@@ -9,36 +9,64 @@ namespace vantage::sim {
 namespace {
 // Frame times are compared with the path's end with this slack [s] (float round-off).
 constexpr double kTimeEpsilon = 1e-9;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 }  // namespace
 
+const OptionSchema<SimulatorOptions>& SimulatorOptions::Schema() {
+  using O = SimulatorOptions;
+  static const OptionSchema<GimbalOptions> gimbal = OptionSchema<GimbalOptions>().Add(
+      {.key = "gimbal.stabilize_pitch", .doc = "pitch held against base swing (Sec. IV-D)"},
+      &GimbalOptions::stabilize_pitch);
+  static const OptionSchema<RenderOptions> render =
+      OptionSchema<RenderOptions>()
+          .Add({.key = "camera.image_motion_blur",
+                .doc = "images: per-pixel blur along the image velocity during the exposure"},
+               &RenderOptions::motion_blur)
+          .Add({.key = "camera.image_mesh_step", .unit = "m", .doc = "images: terrain triangle grid",
+                .lo = 0.01, .hi = 1.0},
+               &RenderOptions::terrain_mesh_step);
+  static const OptionSchema<ImageObserverOptions> images =
+      OptionSchema<ImageObserverOptions>().Include(&ImageObserverOptions::render, render);
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          // At most the gimbal's control rate (GimbalOptions, 100 Hz): one frame per step.
+          .Add({.key = "camera.rate", .unit = "Hz", .doc = "frame rate (a typical RGB-D rate)",
+                .lo = 1.0, .hi = GimbalOptions{}.control_rate},
+               &O::camera_rate)
+          .Include(&O::robot, RobotOptions::Schema())
+          .Include(&O::observer, ObserverOptions::Schema())
+          .Include(&O::gimbal, gimbal)
+          .Add({.key = "gimbal.initial_pitch_deg", .unit = "deg",
+                .doc = "initial depression of the optical axis", .lo = -30.0, .hi = 80.0,
+                .scale = kDegToRad},
+               &O::initial_pitch)
+          // The camera backend (issue 14, docs/simulation.md "Image-level sensing"): declared
+          // without a YAML default, so configurations that do not set them keep their text
+          // and run ids.
+          .Add({.key = "camera.model",
+                .doc = "camera backend: features (the feature-level model) | images (rendered "
+                       "RGB-D frames through OpenCV ORB, ~10x slower)"},
+               &O::camera_model)
+          .Include(&O::images, images)
+          .Add({.key = "gimbal.encoder_bits",
+                .doc = "joint encoder resolution 2π/2^bits (AS5048A: 14 bit); 0 = exact", .lo = 0,
+                .hi = 32},
+               &O::encoder_bits)
+          .Require({"camera.rate"},
+                   "must not exceed the gimbal's control rate (one frame per step)",
+                   [](const O& o) { return o.camera_rate <= o.gimbal.control_rate; })
+          .Require({}, "SimulatorOptions::initial_yaw must be finite",
+                   [](const O& o) { return std::isfinite(o.initial_yaw); });
+  return s;
+}
+
 bool SimulatorOptions::IsValid(std::string* error) const {
-  if (!(camera_rate > 0.0) || !std::isfinite(camera_rate)) {
-    if (error) *error = "camera_rate must be > 0";
-    return false;
-  }
-  if (!(camera_rate <= gimbal.control_rate)) {
-    if (error) *error = "camera_rate must not exceed gimbal.control_rate";
-    return false;
-  }
-  if (!std::isfinite(initial_yaw) || !std::isfinite(initial_pitch)) {
-    if (error) *error = "initial_yaw/initial_pitch must be finite";
-    return false;
-  }
-  if (encoder_bits < 0 || encoder_bits > 32) {
-    if (error) *error = "encoder_bits must be in [0, 32]";
-    return false;
-  }
+  if (!Schema().Check(*this, error)) return false;
+  // The gimbal and the image backend declare only some of their members here (gimbal.max_rate
+  // and max_accel set both axes); their own IsValid checks the rest.
   std::string e;
-  if (!robot.IsValid(&e)) {
-    if (error) *error = "robot: " + e;
-    return false;
-  }
   if (!gimbal.IsValid(&e)) {
     if (error) *error = "gimbal: " + e;
-    return false;
-  }
-  if (!observer.IsValid(&e)) {
-    if (error) *error = "observer: " + e;
     return false;
   }
   if (camera_model == CameraModel::kImages && !images.IsValid(&e)) {

@@ -1,5 +1,4 @@
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "vantage/experiments/slam/rgbd_slam.h"
@@ -7,82 +6,110 @@
 namespace vantage {
 namespace {
 
+using O = SlamOptions;
+
 // Tolerance on ‖RᵀR − I‖ for the initial pose's rotation to count as orthonormal.
 constexpr double kOrthonormalityTolerance = 1e-6;
+// ORB descriptors have 256 bits: Hamming distances lie in [0, 256].
+constexpr int kDescriptorBits = 256;
 
-bool Fail(std::string* error, const std::string& field, const std::string& requirement,
-          double value) {
-  if (error != nullptr) {
-    std::ostringstream os;
-    os << "SlamOptions." << field << " must be " << requirement << " (got " << value << ")";
-    *error = os.str();
-  }
-  return false;
+// The rules on the members no key sets, in the order of the struct; messages name the member.
+void RequireUnkeyed(OptionSchema<O>* s) {
+  const auto positive = [s](const char* name, double O::*m) {
+    s->Require({}, std::string("SlamOptions.") + name + " must be finite and > 0",
+               [m](const O& o) { return std::isfinite(o.*m) && o.*m > 0.0; });
+  };
+  const auto at_least = [s](const char* name, int O::*m, int lo) {
+    s->Require({}, std::string("SlamOptions.") + name + " must be >= " + std::to_string(lo),
+               [m, lo](const O& o) { return o.*m >= lo; });
+  };
+  const auto in_unit = [s](const char* name, double O::*m) {
+    s->Require({}, std::string("SlamOptions.") + name + " must be in [0, 1]",
+               [m](const O& o) { return o.*m >= 0.0 && o.*m <= 1.0; });
+  };
+  s->Require({}, "SlamOptions.initial_pose must be finite",
+             [](const O& o) { return o.initial_pose.matrix().allFinite(); });
+  s->Require({},
+             "SlamOptions.initial_pose must be a rigid transform (‖RᵀR−I‖ <= 1e-6, det R > 0)",
+             [](const O& o) {
+               const Eigen::Matrix3d r = o.initial_pose.linear();
+               const double orthonormality =
+                   (r.transpose() * r - Eigen::Matrix3d::Identity()).norm();
+               return orthonormality <= kOrthonormalityTolerance && r.determinant() >= 0.0;
+             });
+  s->Require({}, "SlamOptions.pyramid.levels must be >= 1",
+             [](const O& o) { return o.pyramid.levels >= 1; });
+  s->Require({}, "SlamOptions.pyramid.scale_factor must be finite and > 1", [](const O& o) {
+    return std::isfinite(o.pyramid.scale_factor) && o.pyramid.scale_factor > 1.0;
+  });
+  positive("close_depth_baselines", &O::close_depth_baselines);
+  positive("motion_search_radius", &O::motion_search_radius);
+  at_least("motion_min_matches", &O::motion_min_matches, 0);
+  at_least("motion_min_inliers", &O::motion_min_inliers, 3);  // 3 points fix a 6-DoF RGB-D pose
+  positive("local_search_radius", &O::local_search_radius);
+  s->Require({}, "SlamOptions.descriptor_max_distance must be in [0, 256]", [](const O& o) {
+    return o.descriptor_max_distance >= 0 && o.descriptor_max_distance <= kDescriptorBits;
+  });
+  in_unit("nn_ratio", &O::nn_ratio);
+  s->Require({}, "SlamOptions.view_cos_limit must be in [-1, 1]",
+             [](const O& o) { return o.view_cos_limit >= -1.0 && o.view_cos_limit <= 1.0; });
+  at_least("local_map_neighbours", &O::local_map_neighbours, 0);
+  at_least("local_map_max_keyframes", &O::local_map_max_keyframes, 1);
+  at_least("covisibility_min_weight", &O::covisibility_min_weight, 1);
+  at_least("tracking_rounds", &O::tracking_rounds, 1);
+  at_least("tracking_iterations", &O::tracking_iterations, 1);
+  at_least("tracking_robust_rounds", &O::tracking_robust_rounds, 0);
+  positive("chi2_mono", &O::chi2_mono);
+  positive("chi2_rgbd", &O::chi2_rgbd);
+  in_unit("keyframe_tracked_ratio", &O::keyframe_tracked_ratio);
+  at_least("keyframe_close_tracked", &O::keyframe_close_tracked, 0);
+  at_least("keyframe_close_untracked", &O::keyframe_close_untracked, 0);
+  at_least("keyframe_min_new_points", &O::keyframe_min_new_points, 0);
+  in_unit("cull_min_found_ratio", &O::cull_min_found_ratio);
+  at_least("cull_max_observations", &O::cull_max_observations, 0);
+  at_least("ba_max_fixed_keyframes", &O::ba_max_fixed_keyframes, 0);
+  at_least("ba_iterations", &O::ba_iterations, 1);
+  at_least("ba_refine_iterations", &O::ba_refine_iterations, 0);
+  s->Require({}, "SlamOptions.map_update_min_move must be finite and >= 0", [](const O& o) {
+    return std::isfinite(o.map_update_min_move) && o.map_update_min_move >= 0.0;
+  });
+}
+
+OptionSchema<O> MakeSchema() {
+  OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "slam.min_inliers", .doc = "LOST below this many inliers after TrackLocalMap",
+                .lo = 3, .hi = 10000},
+               &O::min_inliers)
+          .Add({.key = "slam.min_init_features",
+                .doc = "a frame initialises the map only with more keypoints", .lo = 0, .hi = 100000},
+               &O::min_init_features)
+          .Add({.key = "slam.ba_max_local_keyframes", .doc = "keyframes optimised by local BA",
+                .lo = 1, .hi = 1000},
+               &O::ba_max_local_keyframes)
+          .Add({.key = "slam.keyframe_min_interval",
+                .doc = "frames before the synchronous local mapper counts as idle", .lo = 0,
+                .hi = 1000},
+               &O::keyframe_min_interval)
+          .Add({.key = "slam.keyframe_max_interval", .doc = "mMaxFrames (= camera fps)", .lo = 1,
+                .hi = 100000},
+               &O::keyframe_max_interval)
+          // The estimator's own nominal sensor model (ORB-SLAM2's), never the simulated noise.
+          .Add({.key = "slam.virtual_baseline", .unit = "m", .doc = "b of bf = b·fx (Camera.bf)",
+                .lo = 1e-3, .hi = 10.0},
+               &O::virtual_baseline)
+          // The gimbal-encoder motion prior is not part of ORB-SLAM2: off unless asked for.
+          .Add({.key = "slam.use_gimbal_prior", .doc = "gimbal-encoder motion prior (not in ORB-SLAM2)"},
+               &O::use_gimbal_prior);
+  RequireUnkeyed(&s);
+  return s;
 }
 
 }  // namespace
 
-bool SlamOptions::IsValid(std::string* error) const {
-  const Eigen::Matrix4d m = initial_pose.matrix();
-  if (!m.allFinite()) return Fail(error, "initial_pose", "finite", m.sum());
-  const Eigen::Matrix3d r = initial_pose.linear();
-  const double orthonormality = (r.transpose() * r - Eigen::Matrix3d::Identity()).norm();
-  if (orthonormality > kOrthonormalityTolerance || r.determinant() < 0.0) {
-    return Fail(error, "initial_pose", "a rigid transform (‖RᵀR−I‖, det R > 0)", orthonormality);
-  }
-  auto positive = [&](double v, const char* name) {
-    return std::isfinite(v) && v > 0.0 ? true : Fail(error, name, "finite and > 0", v);
-  };
-  auto at_least = [&](int v, int lo, const char* name) {
-    return v >= lo ? true : Fail(error, name, ">= " + std::to_string(lo), v);
-  };
-  auto in_unit = [&](double v, const char* name) {
-    return std::isfinite(v) && v >= 0.0 && v <= 1.0 ? true : Fail(error, name, "in [0, 1]", v);
-  };
-  auto in_range = [&](double v, double lo, double hi, const char* name) {
-    if (std::isfinite(v) && v >= lo && v <= hi) return true;
-    std::ostringstream os;
-    os << "in [" << lo << ", " << hi << "]";
-    return Fail(error, name, os.str(), v);
-  };
-  return at_least(pyramid.levels, 1, "pyramid.levels") &&
-         (std::isfinite(pyramid.scale_factor) && pyramid.scale_factor > 1.0
-              ? true
-              : Fail(error, "pyramid.scale_factor", "finite and > 1", pyramid.scale_factor)) &&
-         positive(virtual_baseline, "virtual_baseline") &&
-         positive(close_depth_baselines, "close_depth_baselines") &&
-         at_least(min_init_features, 0, "min_init_features") &&
-         positive(motion_search_radius, "motion_search_radius") &&
-         at_least(motion_min_matches, 0, "motion_min_matches") &&
-         at_least(motion_min_inliers, 3, "motion_min_inliers") &&
-         positive(local_search_radius, "local_search_radius") &&
-         (descriptor_max_distance >= 0 && descriptor_max_distance <= 256
-              ? true
-              : Fail(error, "descriptor_max_distance", "in [0, 256]", descriptor_max_distance)) &&
-         in_unit(nn_ratio, "nn_ratio") && in_range(view_cos_limit, -1.0, 1.0, "view_cos_limit") &&
-         at_least(local_map_neighbours, 0, "local_map_neighbours") &&
-         at_least(local_map_max_keyframes, 1, "local_map_max_keyframes") &&
-         at_least(covisibility_min_weight, 1, "covisibility_min_weight") &&
-         at_least(min_inliers, 3, "min_inliers") &&  // 3 points fix a 6-DoF RGB-D pose
-         at_least(tracking_rounds, 1, "tracking_rounds") &&
-         at_least(tracking_iterations, 1, "tracking_iterations") &&
-         at_least(tracking_robust_rounds, 0, "tracking_robust_rounds") &&
-         positive(chi2_mono, "chi2_mono") && positive(chi2_rgbd, "chi2_rgbd") &&
-         in_unit(keyframe_tracked_ratio, "keyframe_tracked_ratio") &&
-         at_least(keyframe_max_interval, 1, "keyframe_max_interval") &&
-         at_least(keyframe_min_interval, 0, "keyframe_min_interval") &&
-         at_least(keyframe_close_tracked, 0, "keyframe_close_tracked") &&
-         at_least(keyframe_close_untracked, 0, "keyframe_close_untracked") &&
-         at_least(keyframe_min_new_points, 0, "keyframe_min_new_points") &&
-         in_unit(cull_min_found_ratio, "cull_min_found_ratio") &&
-         at_least(cull_max_observations, 0, "cull_max_observations") &&
-         at_least(ba_max_local_keyframes, 1, "ba_max_local_keyframes") &&
-         at_least(ba_max_fixed_keyframes, 0, "ba_max_fixed_keyframes") &&
-         at_least(ba_iterations, 1, "ba_iterations") &&
-         at_least(ba_refine_iterations, 0, "ba_refine_iterations") &&
-         (std::isfinite(map_update_min_move) && map_update_min_move >= 0.0
-              ? true
-              : Fail(error, "map_update_min_move", "finite and >= 0", map_update_min_move));
+const OptionSchema<SlamOptions>& SlamOptions::Schema() {
+  static const OptionSchema<SlamOptions> s = MakeSchema();
+  return s;
 }
 
 }  // namespace vantage

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/common/options.h"
 #include "vantage/common/status.h"
 #include "vantage/experiments/config.h"
 #include "vantage/map/information_map.h"
@@ -49,7 +50,10 @@ struct RegressionEvalOptions {
   PolynomialFitMethod fit = PolynomialFitMethod::kScaledQr;
   SamplingOptions sampling;  // circles and half-range A (sampling.* keys)
   GainOptions gain;          // d_n, κ, layer (gain.* keys; normalisation as described above)
-  bool IsValid(std::string* error) const;
+  // The scalar keys regression.*, polynomial.fit, the sampling's and gain's keys, and the rules
+  // on the lists (regression.distances, degrees, intervals_deg); IsValid checks them all.
+  static const OptionSchema<RegressionEvalOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 // Reads regression.*, sampling.*, gain.d_n, gain.motion_penalty, gain.layer and polynomial.fit; errors

@@ -52,6 +52,7 @@
 #include <string>
 #include <vector>
 
+#include "vantage/common/options.h"
 #include "vantage/experiments/frame.h"
 #include "vantage/experiments/sim/world.h"
 
@@ -107,7 +108,11 @@ struct ObserverOptions {
   double occlusion_min_step = 0.02;    // [m]
   double occlusion_end_margin = 0.15;  // [m]
 
-  bool IsValid(std::string* error) const;
+  // The keys camera.* that set members one-to-one (their ranges), and the rules on the members
+  // no key sets (the intrinsics the camera geometry keys derive, the pyramid, the models'
+  // constants); IsValid checks them all, its messages name the key where there is one.
+  static const OptionSchema<ObserverOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
   // ORB-SLAM2's keypoints per level (ORBextractor::ORBextractor): N_0 = N(1 − 1/r)/(1 − r^-L),
   // N_o = round(N_0 r^-o), the last level taking the remainder.
   std::vector<int> FeaturesPerLevel() const;

@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <string>
 
+#include "vantage/common/options.h"
 #include "vantage/experiments/sim/terrain.h"
 #include "vantage/experiments/sim/trajectory.h"
 
@@ -42,7 +43,9 @@ struct RobotOptions {
   double vibration_amplitude = 0.005;
   double vibration_frequency = 6.0;
 
-  bool IsValid(std::string* error) const;
+  // The keys robot.* and the rules on the members no key sets; IsValid checks them.
+  static const OptionSchema<RobotOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 struct BaseState {

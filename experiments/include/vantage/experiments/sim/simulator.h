@@ -29,6 +29,7 @@
 
 #include "vantage/common/status.h"
 #include "vantage/common/enum_names.h"
+#include "vantage/common/options.h"
 #include "vantage/experiments/sim/gimbal.h"
 #include "vantage/experiments/sim/image_observer.h"
 #include "vantage/experiments/sim/observer.h"
@@ -59,6 +60,10 @@ struct SimulatorOptions {
   // a magnetic absolute encoder of the kind 2-axis gimbals use (ams AS5048A datasheet: 14-bit,
   // 0.022°). 0: exact angles.
   int encoder_bits = 14;
+  // The keys the simulator reads one-to-one (camera.rate, robot.*, the observer's camera.*,
+  // gimbal.initial_pitch_deg, ...) with their ranges and rules.
+  static const OptionSchema<SimulatorOptions>& Schema();
+  // Schema().Check, then the gimbal's and (camera_model images) the image backend's IsValid.
   bool IsValid(std::string* error) const;
 };
 

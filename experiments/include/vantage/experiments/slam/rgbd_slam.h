@@ -66,6 +66,7 @@
 #include <vector>
 
 #include "vantage/common/enum_names.h"
+#include "vantage/common/options.h"
 #include "vantage/common/status.h"
 #include "vantage/experiments/frame.h"
 
@@ -140,8 +141,10 @@ struct SlamOptions {
   int ba_refine_iterations = 10;      // … outliers removed, optimize(10) without it
   double map_update_min_move = 1e-3;  // [m] moves smaller than this are not reported
 
-  // True iff every field is in range; otherwise *error (if non-null) names the field.
-  bool IsValid(std::string* error) const;
+  // The keys slam.* (ranges) and the rules on the members no key sets. IsValid checks them:
+  // *error (if non-null) names the key, or the field where no key sets it.
+  static const OptionSchema<SlamOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 enum class TrackStatus {
