@@ -162,10 +162,16 @@ TEST(SimGimbal, InvalidOptions) {
   EXPECT_TRUE(o.IsValid(&error));
   o.kp = 500.0;
   EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "GimbalOptions::kp must be in (0, control_rate)");
   o = GimbalOptions{};
   o.pitch.max_rate = 0.0;
   EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_NE(error.find("pitch"), std::string::npos);
+  EXPECT_EQ(error, "GimbalOptions::pitch: max_rate must be finite and > 0 (gimbal.max_rate sets "
+                   "both axes)");
+  o = GimbalOptions{};
+  o.yaw.min_angle = -4.0;  // a range of 4 + π > 2π
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "GimbalOptions::yaw: angle range must not exceed 2 pi");
 }
 
 }  // namespace

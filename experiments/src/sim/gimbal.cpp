@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
+#include <string>
+#include <utility>
 
 namespace vantage::sim {
 namespace {
@@ -47,37 +48,51 @@ Eigen::Matrix3d OpticalInGimbalHead() {
 
 }  // namespace
 
-bool AxisLimits::IsValid(const char* axis, std::string* error) const {
-  std::ostringstream e;
-  if (!(std::isfinite(min_angle) && std::isfinite(max_angle) && min_angle < max_angle))
-    e << axis << ": min_angle must be < max_angle";
-  else if (max_angle - min_angle > 2.0 * std::numbers::pi + 1e-12)
-    e << axis << ": angle range must not exceed 2 pi";
-  else if (!(max_rate > 0.0) || !std::isfinite(max_rate))
-    e << axis << ": max_rate must be > 0";
-  else if (!(max_accel > 0.0) || !std::isfinite(max_accel))
-    e << axis << ": max_accel must be > 0";
-  if (e.str().empty()) return true;
-  if (error) *error = e.str();
-  return false;
-}
-
-bool GimbalOptions::IsValid(std::string* error) const {
-  if (!mount_translation.allFinite() || !mount_rpy.allFinite()) {
-    if (error) *error = "mount offset must be finite";
-    return false;
-  }
-  if (!yaw.IsValid("yaw", error) || !pitch.IsValid("pitch", error)) return false;
-  if (!(control_rate > 0.0) || !std::isfinite(control_rate)) {
-    if (error) *error = "control_rate must be > 0";
-    return false;
-  }
-  // Forward-Euler stability of the P loop needs kp * dt < 2; < 1 avoids oscillation.
-  if (!(kp > 0.0) || !(kp / control_rate < 1.0)) {
-    if (error) *error = "kp must be in (0, control_rate)";
-    return false;
-  }
-  return true;
+const OptionSchema<GimbalOptions>& GimbalOptions::Schema() {
+  using O = GimbalOptions;
+  // Slack on the 2π bound of an axis' angle range (a full turn written as [-π, π]).
+  constexpr double kFullTurnSlack = 1e-12;
+  static const OptionSchema<O> s = [] {
+    OptionSchema<O> schema = OptionSchema<O>().Add(
+        {.key = "gimbal.stabilize_pitch", .doc = "pitch held against base swing (Sec. IV-D)"},
+        &O::stabilize_pitch);
+    schema.Require({}, "GimbalOptions: mount offset must be finite", [](const O& o) {
+      return o.mount_translation.allFinite() && o.mount_rpy.allFinite();
+    });
+    for (const auto& [name, axis] : {std::pair{"yaw", &O::yaw}, std::pair{"pitch", &O::pitch}}) {
+      const std::string n = std::string("GimbalOptions::") + name;
+      schema
+          .Require({}, n + ": min_angle must be < max_angle (finite)",
+                   [axis](const O& o) {
+                     const AxisLimits& l = o.*axis;
+                     return std::isfinite(l.min_angle) && std::isfinite(l.max_angle) &&
+                            l.min_angle < l.max_angle;
+                   })
+          .Require({}, n + ": angle range must not exceed 2 pi",
+                   [axis](const O& o) {
+                     const AxisLimits& l = o.*axis;
+                     return l.max_angle - l.min_angle <= 2.0 * std::numbers::pi + kFullTurnSlack;
+                   })
+          .Require({}, n + ": max_rate must be finite and > 0 (gimbal.max_rate sets both axes)",
+                   [axis](const O& o) {
+                     const double r = (o.*axis).max_rate;
+                     return r > 0.0 && std::isfinite(r);
+                   })
+          .Require({}, n + ": max_accel must be finite and > 0 (gimbal.max_accel sets both axes)",
+                   [axis](const O& o) {
+                     const double a = (o.*axis).max_accel;
+                     return a > 0.0 && std::isfinite(a);
+                   });
+    }
+    schema
+        .Require({}, "GimbalOptions::control_rate must be finite and > 0",
+                 [](const O& o) { return o.control_rate > 0.0 && std::isfinite(o.control_rate); })
+        // Forward-Euler stability of the P loop needs kp * dt < 2; < 1 avoids oscillation.
+        .Require({}, "GimbalOptions::kp must be in (0, control_rate)",
+                 [](const O& o) { return o.kp > 0.0 && o.kp / o.control_rate < 1.0; });
+    return schema;
+  }();
+  return s;
 }
 
 Gimbal::Gimbal(const GimbalOptions& options, GimbalState initial)

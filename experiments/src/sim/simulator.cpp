@@ -14,9 +14,6 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 const OptionSchema<SimulatorOptions>& SimulatorOptions::Schema() {
   using O = SimulatorOptions;
-  static const OptionSchema<GimbalOptions> gimbal = OptionSchema<GimbalOptions>().Add(
-      {.key = "gimbal.stabilize_pitch", .doc = "pitch held against base swing (Sec. IV-D)"},
-      &GimbalOptions::stabilize_pitch);
   static const OptionSchema<RenderOptions> render =
       OptionSchema<RenderOptions>()
           .Add({.key = "camera.image_motion_blur",
@@ -35,7 +32,7 @@ const OptionSchema<SimulatorOptions>& SimulatorOptions::Schema() {
                &O::camera_rate)
           .Include(&O::robot, RobotOptions::Schema())
           .Include(&O::observer, ObserverOptions::Schema())
-          .Include(&O::gimbal, gimbal)
+          .Include(&O::gimbal, GimbalOptions::Schema())
           .Add({.key = "gimbal.initial_pitch_deg", .unit = "deg",
                 .doc = "initial depression of the optical axis", .lo = -30.0, .hi = 80.0,
                 .scale = kDegToRad},
@@ -62,13 +59,9 @@ const OptionSchema<SimulatorOptions>& SimulatorOptions::Schema() {
 
 bool SimulatorOptions::IsValid(std::string* error) const {
   if (!Schema().Check(*this, error)) return false;
-  // The gimbal and the image backend declare only some of their members here (gimbal.max_rate
-  // and max_accel set both axes); their own IsValid checks the rest.
+  // The image backend declares only its two keys here; its own IsValid checks the rest, and
+  // only when it renders.
   std::string e;
-  if (!gimbal.IsValid(&e)) {
-    if (error) *error = "gimbal: " + e;
-    return false;
-  }
   if (camera_model == CameraModel::kImages && !images.IsValid(&e)) {
     if (error) *error = "images: " + e;
     return false;

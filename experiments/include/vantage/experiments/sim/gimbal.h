@@ -35,6 +35,8 @@
 #include <numbers>
 #include <string>
 
+#include "vantage/common/options.h"
+
 namespace vantage::sim {
 
 struct AxisLimits {
@@ -42,7 +44,6 @@ struct AxisLimits {
   double max_angle = std::numbers::pi;
   double max_rate = 2.0;   // [rad/s] (~115°/s, a hobby/industrial 2-axis gimbal)
   double max_accel = 8.0;  // [rad/s^2]
-  bool IsValid(const char* axis, std::string* error) const;
 };
 
 struct GimbalOptions {
@@ -58,7 +59,10 @@ struct GimbalOptions {
   double kp = 10.0;
   double control_rate = 100.0;  // [Hz]
   bool stabilize_pitch = true;
-  bool IsValid(std::string* error) const;
+  // The key gimbal.stabilize_pitch and the rules on the members no key sets one-to-one
+  // (gimbal.max_rate and max_accel set both axes); IsValid checks them.
+  static const OptionSchema<GimbalOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 struct GimbalState {
