@@ -342,5 +342,28 @@ TEST(SimWorld, InvalidOptionsAreRejected) {
   EXPECT_FALSE(World::Create(o).ok());  // max_landmarks guard
 }
 
+// A landmark model's keys are checked with their ranges (the world file's names, relative to
+// surfaces.<class>. or an object), its texture list by its rule.
+TEST(SimWorld, InvalidSurfaceModelNamesTheKey) {
+  std::string why;
+  EXPECT_TRUE(DefaultGrassModel().IsValid(&why)) << why;
+  SurfaceModel m = DefaultGrassModel();
+  m.descriptor_spread = 0.6;
+  EXPECT_FALSE(m.IsValid(&why));
+  EXPECT_EQ(why, "key 'descriptor.spread' = 0.6 is out of range [0, 0.5]");
+  m = DefaultGrassModel();
+  m.texture_min = 0.8;
+  m.texture_max = 0.5;
+  EXPECT_FALSE(m.IsValid(&why));
+  EXPECT_EQ(why, "texture: [min, max] must satisfy 0 <= min <= max <= 1");
+  WorldOptions o;
+  o.grass.keypoint_density = -1.0;
+  o.name = "w";
+  StatusOr<World> w = World::Create(o);
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.status().message(),
+            "world 'w': surfaces.grass: key 'keypoint_density' = -1 is out of range [0, inf]");
+}
+
 }  // namespace
 }  // namespace vantage::sim

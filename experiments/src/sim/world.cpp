@@ -57,15 +57,27 @@ constexpr int kMaxObjectBin = 30;
 }  // namespace
 
 
-bool SurfaceModel::IsValid(std::string* error) const {
-  if (!std::isfinite(keypoint_density) || keypoint_density < 0.0)
-    return Fail(error, "keypoint_density must be >= 0");
-  if (!(texture_min >= 0.0 && texture_min <= texture_max && texture_max <= 1.0))
-    return Fail(error, "texture range must satisfy 0 <= min <= max <= 1");
-  if (descriptor_prototypes < 1) return Fail(error, "descriptor prototypes must be >= 1");
-  if (!(descriptor_spread >= 0.0 && descriptor_spread <= 0.5))
-    return Fail(error, "descriptor spread must be in [0, 0.5]");
-  return true;
+const OptionSchema<SurfaceModel>& SurfaceModel::Schema() {
+  using O = SurfaceModel;
+  // A guard against absurd values, not a model limit (docs/simulation.md gives the ranges).
+  constexpr int kMaxDescriptorPrototypes = 1'000'000;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "keypoint_density", .unit = "/1000 px^2",
+                .doc = "ORB keypoints per 1000 px^2 of a fronto-parallel view at pyramid level 0",
+                .lo = 0.0},
+               &O::keypoint_density)
+          .Add({.key = "descriptor.prototypes", .doc = "distinct base descriptor patterns of the class",
+                .lo = 1, .hi = kMaxDescriptorPrototypes},
+               &O::descriptor_prototypes)
+          .Add({.key = "descriptor.spread", .doc = "per-bit flip probability from the prototype",
+                .lo = 0.0, .hi = 0.5},
+               &O::descriptor_spread)
+          // The list key is read (and its elements checked) by the world file reader.
+          .Require({}, "texture: [min, max] must satisfy 0 <= min <= max <= 1", [](const O& m) {
+            return m.texture_min >= 0.0 && m.texture_min <= m.texture_max && m.texture_max <= 1.0;
+          });
+  return s;
 }
 
 bool Region::Contains(const Eigen::Vector2d& p) const {

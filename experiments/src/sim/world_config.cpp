@@ -20,7 +20,6 @@ namespace {
 bool IsGround(SurfaceClass c) { return c != SurfaceClass::kObject; }
 
 // Guards against absurd values, not model limits (docs/simulation.md gives the ranges).
-constexpr int kMaxDescriptorPrototypes = 1'000'000;
 constexpr int kMaxTerrainComponents = 64;
 constexpr int kMaxRegionPriority = 1'000'000;
 
@@ -34,27 +33,6 @@ std::string Index(const std::string& path, std::size_t i) {
 }
 
 // ---- Schemas: the scalar keys of each element, relative to its mapping. ----
-
-// The landmark model keys, shared by the ground classes (prefix "surfaces.grass.") and
-// objects (prefix "").
-OptionSchema<SurfaceModel> SurfaceModelSchema(const std::string& p) {
-  return OptionSchema<SurfaceModel>()
-      .Add({.key = p + "keypoint_density",
-            .unit = "/1000 px^2",
-            .doc = "ORB keypoints per 1000 px^2 of a fronto-parallel view at pyramid level 0",
-            .lo = 0.0},
-           &SurfaceModel::keypoint_density)
-      .Add({.key = p + "descriptor.prototypes",
-            .doc = "distinct base descriptor patterns of the class",
-            .lo = 1,
-            .hi = kMaxDescriptorPrototypes},
-           &SurfaceModel::descriptor_prototypes)
-      .Add({.key = p + "descriptor.spread",
-            .doc = "per-bit flip probability from the prototype",
-            .lo = 0.0,
-            .hi = 0.5},
-           &SurfaceModel::descriptor_spread);
-}
 
 OptionSchema<TerrainOptions> TerrainSchema(const std::string& p) {
   return OptionSchema<TerrainOptions>()
@@ -87,8 +65,8 @@ const OptionSchema<WorldOptions>& WorldSchema() {
                &WorldOptions::background)
           .Require({"background"}, "must be a ground class (grass, textureless or water)",
                    [](const WorldOptions& w) { return IsGround(w.background); })
-          .Include(&WorldOptions::grass, SurfaceModelSchema("surfaces.grass."))
-          .Include(&WorldOptions::textureless, SurfaceModelSchema("surfaces.textureless."))
+          .Include(&WorldOptions::grass, SurfaceModel::Schema(), "surfaces.grass.")
+          .Include(&WorldOptions::textureless, SurfaceModel::Schema(), "surfaces.textureless.")
           .Include(&WorldOptions::terrain, TerrainSchema("terrain."));
   return schema;
 }
@@ -135,7 +113,7 @@ const OptionSchema<ObjectSpec>& ObjectTypeSchema() {
 OptionSchema<ObjectSpec> ObjectCommonSchema() {
   return OptionSchema<ObjectSpec>()
       .Add({.key = "name", .doc = "object name"}, &ObjectSpec::name)
-      .Include(&ObjectSpec::model, SurfaceModelSchema(""));
+      .Include(&ObjectSpec::model, SurfaceModel::Schema());
 }
 
 const OptionSchema<ObjectSpec>& TreeSchema() {
@@ -201,7 +179,7 @@ Status ReadNumbers(const YamlOptionSource& src, const std::string& key, std::siz
   return ReadNumberList(*n, src.KeyPath(key), size, spec, src.source(), out);
 }
 
-// The model keys that are lists or retired; the scalar ones are in SurfaceModelSchema.
+// The model keys that are lists or retired; the scalar ones are in SurfaceModel::Schema().
 Status ReadModelStructure(const YamlOptionSource& src, const std::string& p, SurfaceModel* model) {
   if (src.Has(p + "density")) {
     return src.Error(p + "density",

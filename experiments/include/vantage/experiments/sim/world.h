@@ -57,6 +57,7 @@
 #include "vantage/common/enum_names.h"
 #include "vantage/common/status.h"
 #include "vantage/experiments/frame.h"
+#include "vantage/common/options.h"
 #include "vantage/experiments/sim/terrain.h"
 
 namespace vantage::sim {
@@ -78,7 +79,11 @@ struct SurfaceModel {
   double texture_max = 1.0;
   int descriptor_prototypes = 1;  // >= 1 distinct base patterns of the class
   double descriptor_spread = 0.5;  // per-bit flip probability from the prototype, in [0, 0.5]
-  bool IsValid(std::string* error) const;
+  // The model's scalar keys relative to its mapping (keypoint_density, descriptor.*; a world
+  // file writes them under surfaces.<class>. or an object) and the texture rule (the list key
+  // texture: [min, max]); IsValid checks them.
+  static const OptionSchema<SurfaceModel>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 // Defaults (docs/simulation.md gives the reasoning and what calibrates them).
