@@ -78,9 +78,15 @@ bool WorldStatsOptions::IsValid(std::string* error) const {
     return fail("offset must be finite and within [-5, 5] m (got " + Fixed(offset, 3) + ")");
   if (!std::isfinite(yaw) || std::abs(yaw) > std::numbers::pi)
     return fail("yaw must be within [-pi, pi] rad (got " + Fixed(yaw, 3) + ")");
-  if (pitch && (!std::isfinite(*pitch) || *pitch < -0.52 || *pitch > 1.40))
-    return fail("pitch must be within the gimbal's [-0.52, 1.40] rad (got " + Fixed(*pitch, 3) +
-                ")");
+  if (pitch) {
+    // The simulator's range of gimbal.initial_pitch_deg, where --pitch goes.
+    sim::SimulatorOptions so;
+    so.initial_pitch = *pitch;
+    std::string problem;
+    if (!sim::SimulatorOptions::Schema().Check(so, &problem)) {
+      return fail("pitch " + Fixed(*pitch, 3) + " rad: " + problem);
+    }
+  }
   if (stride < 1 || stride > 64) return fail("stride must be in [1, 64] px");
   if (!(water_threshold > 0.0 && water_threshold <= 1.0))
     return fail("water threshold must be in (0, 1]");
