@@ -4,13 +4,15 @@ target_sources(vantage_config PRIVATE src/config/config.cpp src/config/yaml_load
 target_sources(vantage_sim PRIVATE
   src/sim/gimbal.cpp
   src/sim/observer.cpp
+  src/sim/observer_options.cpp
   src/sim/raycast.cpp
   src/sim/robot.cpp
   src/sim/simulator.cpp
   src/sim/terrain.cpp
   src/sim/trajectory.cpp
   src/sim/world.cpp
-  src/sim/world_config.cpp)
+  src/sim/world_config.cpp
+  src/sim/world_reference.cpp)
 target_sources(vantage_slam PRIVATE
   src/slam/local_bundle_adjustment.cpp
   src/slam/local_mapping.cpp
