@@ -8,6 +8,7 @@
 
 #include "vantage/experiments/sim/image_observer.h"
 #include "vantage/experiments/sim/renderer.h"
+#include "vantage/experiments/sim/simulator.h"
 
 namespace vantage::sim {
 namespace {
@@ -285,10 +286,23 @@ TEST(ImageObserverTest, RejectsBadOptions) {
   bad.orb_min_fast_threshold = 30;
   StatusOr<ImageObserver> cam = ImageObserver::Create(&w, ObserverOptions{}, bad, 1);
   ASSERT_FALSE(cam.ok());
-  EXPECT_NE(cam.status().message().find("FAST"), std::string::npos);
+  EXPECT_NE(cam.status().message().find("keys 'orb_min_fast_threshold' = 30, 'orb_fast_threshold' "
+                                        "= 20: the minimum FAST threshold must be <= the initial one"),
+            std::string::npos)
+      << cam.status().message();
   ImageObserverOptions bad2;
   bad2.render.terrain_mesh_step = 0.0;
-  EXPECT_FALSE(ImageObserver::Create(&w, ObserverOptions{}, bad2, 1).ok());
+  StatusOr<ImageObserver> cam2 = ImageObserver::Create(&w, ObserverOptions{}, bad2, 1);
+  ASSERT_FALSE(cam2.ok());
+  EXPECT_NE(cam2.status().message().find("key 'mesh_step' = 0 is out of range [0.01, 1]"),
+            std::string::npos)
+      << cam2.status().message();
+  // The same checks reach the configuration as camera.image_* keys.
+  SimulatorOptions so;
+  so.images.render.texture_min_wavelength = 3.0;  // > texture_max_wavelength
+  std::string error;
+  EXPECT_FALSE(so.IsValid(&error));
+  EXPECT_NE(error.find("'camera.image_texture_min_wavelength' = 3"), std::string::npos) << error;
 }
 
 }  // namespace

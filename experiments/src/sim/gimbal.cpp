@@ -59,8 +59,10 @@ const OptionSchema<GimbalOptions>& GimbalOptions::Schema() {
     schema.Require({}, "GimbalOptions: mount offset must be finite", [](const O& o) {
       return o.mount_translation.allFinite() && o.mount_rpy.allFinite();
     });
-    for (const auto& [name, axis] : {std::pair{"yaw", &O::yaw}, std::pair{"pitch", &O::pitch}}) {
-      const std::string n = std::string("GimbalOptions::") + name;
+    for (const auto& named_axis : {std::pair{"yaw", &O::yaw}, std::pair{"pitch", &O::pitch}}) {
+      // Not a structured binding: clang-tidy's clang 14 cannot capture those in lambdas.
+      AxisLimits O::*const axis = named_axis.second;
+      const std::string n = std::string("GimbalOptions::") + named_axis.first;
       schema
           .Require({}, n + ": min_angle must be < max_angle (finite)",
                    [axis](const O& o) {

@@ -17,18 +17,60 @@ bool NonNegative(double x) {
   return std::isfinite(x) && x >= 0.0;
 }
 
+// Feature pyramids deeper than this are not ORB's (ORB-SLAM2 uses 8 levels; 1.2^32 ≈ 340).
+constexpr int kMaxPyramidLevels = 32;
+
+// The checks of the members no key sets one-to-one: the intrinsics camera.width/height/
+// fov_*_deg derive (ReadSettings), the pyramid, and the models' constants.
+OptionSchema<ObserverOptions> WithDerivedMemberRules(OptionSchema<ObserverOptions> schema) {
+  using O = ObserverOptions;
+  schema
+      .Require({}, "ObserverOptions::intrinsics: width/height must be > 0",
+               [](const O& o) { return o.intrinsics.width > 0 && o.intrinsics.height > 0; })
+      .Require({}, "ObserverOptions::intrinsics: fx, fy must be > 0 and cx, cy finite",
+               [](const O& o) {
+                 const CameraIntrinsics& k = o.intrinsics;
+                 return Positive(k.fx) && Positive(k.fy) && std::isfinite(k.cx) &&
+                        std::isfinite(k.cy);
+               })
+      .Require({}, "ObserverOptions::pyramid.levels must be in [1, 32]",
+               [](const O& o) {
+                 return o.pyramid.levels >= 1 && o.pyramid.levels <= kMaxPyramidLevels;
+               })
+      .Require({}, "ObserverOptions::pyramid.scale_factor must be finite and > 1",
+               [](const O& o) {
+                 return o.pyramid.scale_factor > 1.0 && std::isfinite(o.pyramid.scale_factor);
+               })
+      .Require({}, "ObserverOptions::pyramid.patch_size must be finite and > 0",
+               [](const O& o) { return Positive(o.pyramid.patch_size); })
+      .Require({}, "ObserverOptions::viewing_angle_exponent must be finite and >= 0",
+               [](const O& o) { return NonNegative(o.viewing_angle_exponent); })
+      .Require({}, "ObserverOptions::blur_half must be finite and > 0",
+               [](const O& o) { return Positive(o.blur_half); })
+      .Require({}, "ObserverOptions::depth_focal and depth_baseline must be finite and > 0",
+               [](const O& o) { return Positive(o.depth_focal) && Positive(o.depth_baseline); })
+      .Require({}, "ObserverOptions::water_refractive_index must be finite and >= 1",
+               [](const O& o) {
+                 return o.water_refractive_index >= 1.0 &&
+                        std::isfinite(o.water_refractive_index);
+               })
+      .Require({}, "ObserverOptions::occlusion_min_step must be finite and > 0",
+               [](const O& o) { return Positive(o.occlusion_min_step); })
+      .Require({}, "ObserverOptions::occlusion_end_margin must be finite and >= 0",
+               [](const O& o) { return NonNegative(o.occlusion_end_margin); });
+  return schema;
+}
+
 }  // namespace
 
 const OptionSchema<ObserverOptions>& ObserverOptions::Schema() {
   using O = ObserverOptions;
-  // Feature pyramids deeper than this are not ORB's (ORB-SLAM2 uses 8 levels; 1.2^32 ≈ 340).
-  constexpr int kMaxPyramidLevels = 32;
   static const OptionSchema<CameraIntrinsics> intrinsics = OptionSchema<CameraIntrinsics>().Add(
       {.key = "camera.max_range", .unit = "m", .doc = "maximum sensor range (Table I)", .lo = 0.5,
        .hi = 100.0},
       &CameraIntrinsics::max_range);
   static const OptionSchema<O> s =
-      OptionSchema<O>()
+      WithDerivedMemberRules(OptionSchema<O>())
           .Include(&O::intrinsics, intrinsics)
           .Add({.key = "camera.max_features", .doc = "features per frame (ORB-SLAM2's nFeatures)",
                 .lo = 10, .hi = 100000},
@@ -76,42 +118,7 @@ const OptionSchema<ObserverOptions>& ObserverOptions::Schema() {
                             o.intrinsics.min_range < o.intrinsics.max_range;
                    })
           .Require({"camera.max_features"}, "must be >= ObserverOptions::pyramid.levels",
-                   [](const O& o) { return o.max_features >= o.pyramid.levels; })
-          // Members no key sets one-to-one: the intrinsics camera.width/height/fov_*_deg derive
-          // (ReadSettings), the pyramid, and the models' constants.
-          .Require({}, "ObserverOptions::intrinsics: width/height must be > 0",
-                   [](const O& o) { return o.intrinsics.width > 0 && o.intrinsics.height > 0; })
-          .Require({}, "ObserverOptions::intrinsics: fx, fy must be > 0 and cx, cy finite",
-                   [](const O& o) {
-                     const CameraIntrinsics& k = o.intrinsics;
-                     return Positive(k.fx) && Positive(k.fy) && std::isfinite(k.cx) &&
-                            std::isfinite(k.cy);
-                   })
-          .Require({}, "ObserverOptions::pyramid.levels must be in [1, 32]",
-                   [](const O& o) {
-                     return o.pyramid.levels >= 1 && o.pyramid.levels <= kMaxPyramidLevels;
-                   })
-          .Require({}, "ObserverOptions::pyramid.scale_factor must be finite and > 1",
-                   [](const O& o) {
-                     return o.pyramid.scale_factor > 1.0 && std::isfinite(o.pyramid.scale_factor);
-                   })
-          .Require({}, "ObserverOptions::pyramid.patch_size must be finite and > 0",
-                   [](const O& o) { return Positive(o.pyramid.patch_size); })
-          .Require({}, "ObserverOptions::viewing_angle_exponent must be finite and >= 0",
-                   [](const O& o) { return NonNegative(o.viewing_angle_exponent); })
-          .Require({}, "ObserverOptions::blur_half must be finite and > 0",
-                   [](const O& o) { return Positive(o.blur_half); })
-          .Require({}, "ObserverOptions::depth_focal and depth_baseline must be finite and > 0",
-                   [](const O& o) { return Positive(o.depth_focal) && Positive(o.depth_baseline); })
-          .Require({}, "ObserverOptions::water_refractive_index must be finite and >= 1",
-                   [](const O& o) {
-                     return o.water_refractive_index >= 1.0 &&
-                            std::isfinite(o.water_refractive_index);
-                   })
-          .Require({}, "ObserverOptions::occlusion_min_step must be finite and > 0",
-                   [](const O& o) { return Positive(o.occlusion_min_step); })
-          .Require({}, "ObserverOptions::occlusion_end_margin must be finite and >= 0",
-                   [](const O& o) { return NonNegative(o.occlusion_end_margin); });
+                   [](const O& o) { return o.max_features >= o.pyramid.levels; });
   return s;
 }
 

@@ -14,16 +14,6 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 const OptionSchema<SimulatorOptions>& SimulatorOptions::Schema() {
   using O = SimulatorOptions;
-  static const OptionSchema<RenderOptions> render =
-      OptionSchema<RenderOptions>()
-          .Add({.key = "camera.image_motion_blur",
-                .doc = "images: per-pixel blur along the image velocity during the exposure"},
-               &RenderOptions::motion_blur)
-          .Add({.key = "camera.image_mesh_step", .unit = "m", .doc = "images: terrain triangle grid",
-                .lo = 0.01, .hi = 1.0},
-               &RenderOptions::terrain_mesh_step);
-  static const OptionSchema<ImageObserverOptions> images =
-      OptionSchema<ImageObserverOptions>().Include(&ImageObserverOptions::render, render);
   static const OptionSchema<O> s =
       OptionSchema<O>()
           // At most the gimbal's control rate (GimbalOptions, 100 Hz): one frame per step.
@@ -44,7 +34,7 @@ const OptionSchema<SimulatorOptions>& SimulatorOptions::Schema() {
                 .doc = "camera backend: features (the feature-level model) | images (rendered "
                        "RGB-D frames through OpenCV ORB, ~10x slower)"},
                &O::camera_model)
-          .Include(&O::images, images)
+          .Include(&O::images, ImageObserverOptions::Schema(), "camera.image_")
           .Add({.key = "gimbal.encoder_bits",
                 .doc = "joint encoder resolution 2π/2^bits (AS5048A: 14 bit); 0 = exact", .lo = 0,
                 .hi = 32},
@@ -57,17 +47,7 @@ const OptionSchema<SimulatorOptions>& SimulatorOptions::Schema() {
   return s;
 }
 
-bool SimulatorOptions::IsValid(std::string* error) const {
-  if (!Schema().Check(*this, error)) return false;
-  // The image backend declares only its two keys here; its own IsValid checks the rest, and
-  // only when it renders.
-  std::string e;
-  if (camera_model == CameraModel::kImages && !images.IsValid(&e)) {
-    if (error) *error = "images: " + e;
-    return false;
-  }
-  return true;
-}
+bool SimulatorOptions::IsValid(std::string* error) const { return Schema().Check(*this, error); }
 
 Simulator::Simulator(const World* world, Polyline path, const SimulatorOptions& options)
     : world_(world),

@@ -14,29 +14,32 @@ constexpr double kMaxWavelengthFactor = 1.5;
 constexpr int kMaxComponents = 64;  // cost guard: Height() is called per occlusion sample
 }  // namespace
 
-bool TerrainOptions::IsValid(std::string* error) const {
-  std::ostringstream e;
-  if (!std::isfinite(base_height))
-    e << "base_height must be finite";
-  else if (!(amplitude >= 0.0) || !std::isfinite(amplitude))
-    e << "amplitude must be >= 0";
-  else if (!(wavelength > 0.0) || !std::isfinite(wavelength))
-    e << "wavelength must be > 0";
-  else if (components < 1 || components > kMaxComponents)
-    e << "components must be in [1, " << kMaxComponents << "]";
-  else {
-    for (std::size_t i = 0; i < hills.size(); ++i) {
-      const Hill& h = hills[i];
-      if (!h.center.allFinite() || !std::isfinite(h.height) || !(h.radius > 0.0) ||
-          !std::isfinite(h.radius)) {
-        e << "hills[" << i << "]: center/height must be finite and radius > 0";
-        break;
-      }
-    }
-  }
-  if (e.str().empty()) return true;
-  if (error) *error = e.str();
-  return false;
+const OptionSchema<TerrainOptions>& TerrainOptions::Schema() {
+  using O = TerrainOptions;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "type", .doc = "flat, or rough (a sum of sinusoids)"}, &O::kind)
+          .Add({.key = "base_height", .unit = "m", .doc = "height of the ground plane"},
+               &O::base_height)
+          .Add({.key = "amplitude", .unit = "m", .doc = "RMS height (rough)", .lo = 0.0},
+               &O::amplitude)
+          .Add({.key = "wavelength", .unit = "m", .doc = "mean wavelength (rough)", .lo = 0.0,
+                .lo_open = true},
+               &O::wavelength)
+          .Add({.key = "components", .doc = "number of sinusoids (rough)", .lo = 1,
+                .hi = kMaxComponents},
+               &O::components)
+          .Require({"hills"}, "each hill needs a finite center and height and a radius > 0",
+                   [](const O& o) {
+                     for (const Hill& h : o.hills) {
+                       if (!h.center.allFinite() || !std::isfinite(h.height) ||
+                           !(h.radius > 0.0) || !std::isfinite(h.radius)) {
+                         return false;
+                       }
+                     }
+                     return true;
+                   });
+  return s;
 }
 
 StatusOr<HeightField> HeightField::Create(const TerrainOptions& options, std::uint64_t seed) {

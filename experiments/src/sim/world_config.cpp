@@ -18,7 +18,6 @@ namespace vantage::sim {
 namespace internal {
 
 // Guards against absurd values, not model limits (docs/simulation.md gives the ranges).
-constexpr int kMaxTerrainComponents = 64;
 constexpr int kMaxRegionPriority = 1'000'000;
 
 std::string Index(const std::string& path, std::size_t i) {
@@ -26,26 +25,6 @@ std::string Index(const std::string& path, std::size_t i) {
 }
 
 // ---- Schemas: the scalar keys of each element, relative to its mapping. ----
-
-OptionSchema<TerrainOptions> TerrainSchema(const std::string& p) {
-  return OptionSchema<TerrainOptions>()
-      .Add({.key = p + "type", .doc = "flat, or rough (a sum of sinusoids)"}, &TerrainOptions::kind)
-      .Add({.key = p + "base_height", .unit = "m", .doc = "height of the ground plane"},
-           &TerrainOptions::base_height)
-      .Add({.key = p + "amplitude", .unit = "m", .doc = "RMS height (rough)", .lo = 0.0},
-           &TerrainOptions::amplitude)
-      .Add({.key = p + "wavelength",
-            .unit = "m",
-            .doc = "mean wavelength (rough)",
-            .lo = 0.0,
-            .lo_open = true},
-           &TerrainOptions::wavelength)
-      .Add({.key = p + "components",
-            .doc = "number of sinusoids (rough)",
-            .lo = 1,
-            .hi = kMaxTerrainComponents},
-           &TerrainOptions::components);
-}
 
 const OptionSchema<WorldOptions>& WorldSchema() {
   static const OptionSchema<WorldOptions> schema =
@@ -60,7 +39,7 @@ const OptionSchema<WorldOptions>& WorldSchema() {
                    [](const WorldOptions& w) { return IsGround(w.background); })
           .Include(&WorldOptions::grass, SurfaceModel::Schema(), "surfaces.grass.")
           .Include(&WorldOptions::textureless, SurfaceModel::Schema(), "surfaces.textureless.")
-          .Include(&WorldOptions::terrain, TerrainSchema("terrain."));
+          .Include(&WorldOptions::terrain, TerrainOptions::Schema(), "terrain.");
   return schema;
 }
 

@@ -21,8 +21,7 @@ struct TrajectoryShape {
   bool closed = false;
 };
 
-// The scalar keys of each block, relative to its mapping (`p`: the terrain's key prefix).
-OptionSchema<TerrainOptions> TerrainSchema(const std::string& p);
+// The scalar keys of each block, relative to its mapping (the terrain's: TerrainOptions).
 const OptionSchema<WorldOptions>& WorldSchema();
 const OptionSchema<Hill>& HillSchema();
 const OptionSchema<Region>& RegionSchema();

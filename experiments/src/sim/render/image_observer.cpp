@@ -8,22 +8,28 @@
 
 namespace vantage::sim {
 
-bool ImageObserverOptions::IsValid(std::string* error) const {
-  std::string e;
-  if (!render.IsValid(&e)) {
-    if (error) *error = "render: " + e;
-    return false;
-  }
-  if (orb_fast_threshold < 1 || orb_fast_threshold > 255 || orb_min_fast_threshold < 1 ||
-      orb_min_fast_threshold > orb_fast_threshold) {
-    if (error) *error = "ORB FAST thresholds must satisfy 1 <= min <= initial <= 255";
-    return false;
-  }
-  if (orb_edge_threshold < 0 || orb_edge_threshold > 1000) {
-    if (error) *error = "orb_edge_threshold must be in [0, 1000]";
-    return false;
-  }
-  return true;
+const OptionSchema<ImageObserverOptions>& ImageObserverOptions::Schema() {
+  using O = ImageObserverOptions;
+  constexpr int kMaxFastThreshold = 255;  // a grey-level difference of 8-bit images
+  constexpr int kMaxEdgeThreshold = 1000;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Include(&O::render, RenderOptions::Schema())
+          .Add({.key = "orb_fast_threshold", .doc = "images: FAST threshold (ORB-SLAM2 iniThFAST)",
+                .lo = 1, .hi = kMaxFastThreshold},
+               &O::orb_fast_threshold)
+          .Add({.key = "orb_min_fast_threshold",
+                .doc = "images: ORB-SLAM2 minThFAST (cv::ORB has no second pass; kept for export)",
+                .lo = 1, .hi = kMaxFastThreshold},
+               &O::orb_min_fast_threshold)
+          .Add({.key = "orb_edge_threshold", .unit = "px",
+                .doc = "images: no keypoint this close to the image edge (ORB's patch)", .lo = 0,
+                .hi = kMaxEdgeThreshold},
+               &O::orb_edge_threshold)
+          .Require({"orb_min_fast_threshold", "orb_fast_threshold"},
+                   "the minimum FAST threshold must be <= the initial one",
+                   [](const O& o) { return o.orb_min_fast_threshold <= o.orb_fast_threshold; });
+  return s;
 }
 
 StatusOr<ImageObserver> ImageObserver::Create(const World* world, const ObserverOptions& sensor,

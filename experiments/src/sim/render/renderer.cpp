@@ -7,35 +7,70 @@
 #include "renderer_impl.h"
 
 namespace vantage::sim {
-namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
-
-}  // namespace
-
-bool RenderOptions::IsValid(std::string* error) const {
-  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!positive(terrain_mesh_step) || !positive(surface_raster_step))
-    return Fail(error, "terrain_mesh_step and surface_raster_step must be > 0");
-  if (object_segments < 8 || object_segments > 1024)
-    return Fail(error, "object_segments must be in [8, 1024]");
-  if (!positive(texture_min_wavelength) || !(texture_max_wavelength > texture_min_wavelength) ||
-      !std::isfinite(texture_max_wavelength))
-    return Fail(error, "texture wavelengths must satisfy 0 < min < max");
-  for (double c : {grass_contrast, textureless_contrast, bark_contrast, foliage_contrast})
-    if (!(c >= 0.0 && c <= 2.0)) return Fail(error, "texture contrasts must be in [0, 2]");
-  if (!sun_direction.allFinite() || !(sun_direction.norm() > 0.0))
-    return Fail(error, "sun_direction must be a finite non-zero vector");
-  if (!(ambient >= 0.0 && ambient <= 1.0)) return Fail(error, "ambient must be in [0, 1]");
-  if (!(water_refractive_index >= 1.0 && water_refractive_index < 10.0))
-    return Fail(error, "water_refractive_index must be in [1, 10)");
-  if (max_blur_samples < 2 || max_blur_samples > 1024)
-    return Fail(error, "max_blur_samples must be in [2, 1024]");
-  if (!positive(far_distance)) return Fail(error, "far_distance must be > 0");
-  return true;
+const OptionSchema<RenderOptions>& RenderOptions::Schema() {
+  using O = RenderOptions;
+  // Bounds of what a value can ask for: the mesh step sizes the terrain mesh (0.01 m over
+  // Sim2's 60 m x 40 m is 24 M triangles), the segment and sample counts each frame's work.
+  constexpr double kMinMeshStep = 0.01, kMaxMeshStep = 1.0;
+  constexpr int kMinSegments = 8, kMaxSegments = 1024;
+  constexpr int kMinBlurSamples = 2, kMaxBlurSamples = 1024;
+  constexpr double kMaxContrast = 2.0;
+  constexpr double kMaxRefractiveIndex = 10.0;
+  static const OptionSchema<O> s =
+      OptionSchema<O>()
+          .Add({.key = "motion_blur",
+                .doc = "images: per-pixel blur along the image velocity during the exposure"},
+               &O::motion_blur)
+          .Add({.key = "mesh_step", .unit = "m", .doc = "images: terrain triangle grid",
+                .lo = kMinMeshStep, .hi = kMaxMeshStep},
+               &O::terrain_mesh_step)
+          .Add({.key = "raster_step", .unit = "m", .doc = "images: surface-class raster cell",
+                .lo = 0.0, .lo_open = true},
+               &O::surface_raster_step)
+          .Add({.key = "object_segments", .doc = "images: segments per circle of an object",
+                .lo = kMinSegments, .hi = kMaxSegments},
+               &O::object_segments)
+          .Add({.key = "texture_max_wavelength", .unit = "m",
+                .doc = "images: longest texture octave", .lo = 0.0, .lo_open = true},
+               &O::texture_max_wavelength)
+          .Add({.key = "texture_min_wavelength", .unit = "m",
+                .doc = "images: shortest texture octave (a grass blade's width)", .lo = 0.0,
+                .lo_open = true},
+               &O::texture_min_wavelength)
+          .Add({.key = "grass_contrast", .doc = "images: luminance contrast of grass", .lo = 0.0,
+                .hi = kMaxContrast},
+               &O::grass_contrast)
+          .Add({.key = "textureless_contrast", .doc = "images: contrast of textureless ground",
+                .lo = 0.0, .hi = kMaxContrast},
+               &O::textureless_contrast)
+          .Add({.key = "bark_contrast", .doc = "images: contrast of tree trunks", .lo = 0.0,
+                .hi = kMaxContrast},
+               &O::bark_contrast)
+          .Add({.key = "foliage_contrast", .doc = "images: contrast of tree crowns", .lo = 0.0,
+                .hi = kMaxContrast},
+               &O::foliage_contrast)
+          .Add({.key = "ambient", .doc = "images: ambient share of the lighting", .lo = 0.0,
+                .hi = 1.0},
+               &O::ambient)
+          .Add({.key = "water_reflections", .doc = "images: water mirrors the scene (Fresnel)"},
+               &O::water_reflections)
+          .Add({.key = "water_refractive_index", .doc = "images: of the Fresnel reflectance",
+                .lo = 1.0, .hi = kMaxRefractiveIndex, .hi_open = true},
+               &O::water_refractive_index)
+          .Add({.key = "max_blur_samples", .doc = "images: samples along a pixel's blur",
+                .lo = kMinBlurSamples, .hi = kMaxBlurSamples},
+               &O::max_blur_samples)
+          .Add({.key = "far_distance", .unit = "m", .doc = "images: colour is rendered out to this",
+                .lo = 0.0, .lo_open = true},
+               &O::far_distance)
+          .Require({"texture_min_wavelength", "texture_max_wavelength"}, "min must be < max",
+                   [](const O& o) { return o.texture_min_wavelength < o.texture_max_wavelength; })
+          .Require({}, "RenderOptions::sun_direction must be a finite non-zero vector",
+                   [](const O& o) {
+                     return o.sun_direction.allFinite() && o.sun_direction.norm() > 0.0;
+                   });
+  return s;
 }
 
 StatusOr<Renderer> Renderer::Create(const World* world, const RenderOptions& options,

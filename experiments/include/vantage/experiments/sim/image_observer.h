@@ -26,6 +26,7 @@
 #include "vantage/common/status.h"
 #include "vantage/experiments/sim/observer.h"
 #include "vantage/experiments/sim/renderer.h"
+#include "vantage/common/options.h"
 
 namespace vantage::sim {
 
@@ -36,7 +37,10 @@ struct ImageObserverOptions {
   // ORB's border: no keypoint within this of the image edge (OpenCV's default edgeThreshold =
   // patchSize = 31, the descriptor's footprint).
   int orb_edge_threshold = 31;
-  bool IsValid(std::string* error) const;
+  // The keys camera.image_* without the prefix (the ORB thresholds and RenderOptions');
+  // IsValid checks the same declarations.
+  static const OptionSchema<ImageObserverOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 // The rendered image with the observation made from it (export, tools).

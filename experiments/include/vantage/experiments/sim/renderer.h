@@ -57,6 +57,7 @@
 #include "vantage/common/status.h"
 #include "vantage/experiments/sim/observer.h"
 #include "vantage/experiments/sim/world.h"
+#include "vantage/common/options.h"
 
 namespace vantage::sim {
 
@@ -87,7 +88,10 @@ struct RenderOptions {
   // Colour is rendered out to this distance [m] (depth stops at the sensor's max_range).
   double far_distance = 200.0;
 
-  bool IsValid(std::string* error) const;
+  // The keys camera.image_* without the prefix (mesh_step, motion_blur, ...; included by
+  // ImageObserverOptions); IsValid checks the same declarations.
+  static const OptionSchema<RenderOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 // A rendered frame. rgb: width × height × 3 bytes, row-major, R G B. depth: metres per pixel,

@@ -63,7 +63,7 @@ struct SimulatorOptions {
   // The keys the simulator reads one-to-one (camera.rate, robot.*, the observer's camera.*,
   // gimbal.initial_pitch_deg, ...) with their ranges and rules.
   static const OptionSchema<SimulatorOptions>& Schema();
-  // Schema().Check, then (camera_model images) the image backend's IsValid.
+  // Schema().Check (the image backend's keys camera.image_* included).
   bool IsValid(std::string* error) const;
 };
 

@@ -15,15 +15,22 @@
 //   double z = h->Height(1.0, 2.0);
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "vantage/common/enum_names.h"
+#include "vantage/common/options.h"
 #include "vantage/common/status.h"
 
 namespace vantage::sim {
 
 enum class TerrainKind { kFlat, kRough };
+// The names world files give it (vantage/common/enum_names.h).
+constexpr std::array<EnumName<TerrainKind>, 2> EnumNames(TerrainKind) {
+  return {{{TerrainKind::kFlat, "flat"}, {TerrainKind::kRough, "rough"}}};
+}
 
 struct Hill {
   Eigen::Vector2d center = Eigen::Vector2d::Zero();  // [m]
@@ -44,7 +51,10 @@ struct TerrainOptions {
   int components = 6;
   std::vector<Hill> hills;
 
-  bool IsValid(std::string* error) const;
+  // The keys of the world file's terrain block (type, base_height, ...; the hills are its
+  // list); IsValid checks the same declarations.
+  static const OptionSchema<TerrainOptions>& Schema();
+  bool IsValid(std::string* error) const { return Schema().Check(*this, error); }
 };
 
 class HeightField {

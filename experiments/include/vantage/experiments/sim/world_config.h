@@ -54,9 +54,6 @@
 namespace vantage::sim {
 
 // The names world files give the enums (vantage/common/enum_names.h; the schema reads them).
-constexpr std::array<EnumName<TerrainKind>, 2> EnumNames(TerrainKind) {
-  return {{{TerrainKind::kFlat, "flat"}, {TerrainKind::kRough, "rough"}}};
-}
 constexpr std::array<EnumName<ObjectKind>, 2> EnumNames(ObjectKind) {
   return {{{ObjectKind::kTree, "tree"}, {ObjectKind::kStele, "stele"}}};
 }
