@@ -588,5 +588,51 @@ TEST(SimObserver, RepeatabilityCorrelatesDetectionsWithoutChangingTheirRate) {
   EXPECT_NEAR(rate1, rate0, 0.03);
 }
 
+
+// Fractions of frame k's kept and detected landmarks that frame k+1 keeps, resp. detects,
+// again: default budget (binding on the grass plane), static camera.
+struct Retention {
+  double kept = 0.0, detected = 0.0, detected_per_kept = 0.0;
+};
+Retention BudgetRetention(double repeatability) {
+  StatusOr<World> w = GrassPlane();
+  EXPECT_TRUE(w.ok());
+  ObserverOptions o;
+  o.detection_repeatability = repeatability;
+  ObserverOptions all = o;
+  all.max_features = 100000;
+  const Observer cam(o, 5), every(all, 5);  // same seed: the same detections
+  int kept_again = 0, kept = 0, detected_again = 0, detected = 0;
+  for (int frame = 0; frame < 12; frame += 2) {
+    const Observation a = cam.Observe(*w, PitchedCamera(), {}, frame, 0.0);
+    const Observation b = cam.Observe(*w, PitchedCamera(), {}, frame + 1, 0.0);
+    const Observation a_all = every.Observe(*w, PitchedCamera(), {}, frame, 0.0);
+    const Observation b_all = every.Observe(*w, PitchedCamera(), {}, frame + 1, 0.0);
+    const std::set<std::uint64_t> b_kept(b.true_ids.begin(), b.true_ids.end());
+    const std::set<std::uint64_t> b_detected(b_all.true_ids.begin(), b_all.true_ids.end());
+    for (std::uint64_t id : a.true_ids) kept_again += b_kept.count(id) ? 1 : 0;
+    for (std::uint64_t id : a_all.true_ids) detected_again += b_detected.count(id) ? 1 : 0;
+    kept += static_cast<int>(a.true_ids.size());
+    detected += static_cast<int>(a_all.true_ids.size());
+  }
+  return {static_cast<double>(kept_again) / kept, static_cast<double>(detected_again) / detected,
+          static_cast<double>(detected) / kept};
+}
+
+// ORB keeps the strongest corners, and a corner's strength is a property of the patch: the
+// budget's ranking is persistent. With fully repeatable detections (ρ = 1) and a binding
+// budget, a static camera keeps exactly the same subset frame after frame (a ranking by a
+// fresh draw per frame kept 75 % of it again); with ρ = 0.8 the kept subset is still re-kept
+// more often than a kept feature's share of the re-detections would give at random.
+TEST(SimObserver, BudgetKeepsTheSameStrongestCandidatesFrameAfterFrame) {
+  const Retention fixed = BudgetRetention(1.0);
+  EXPECT_GT(fixed.detected_per_kept, 1.5);  // the budget binds
+  EXPECT_NEAR(fixed.detected, 1.0, 1e-12);
+  EXPECT_NEAR(fixed.kept, 1.0, 1e-12);  // same conditions, same strongest candidates
+  const Retention coherent = BudgetRetention(0.8);
+  EXPECT_GT(coherent.detected_per_kept, 1.5);
+  EXPECT_GT(coherent.kept, coherent.detected / coherent.detected_per_kept);
+}
+
 }  // namespace
 }  // namespace vantage::sim

@@ -59,8 +59,9 @@ TEST(SlamCheck, BadOptionsAreErrors) {
   EXPECT_NE(density.status().message().find("grass keypoint density"), std::string::npos);
 }
 
-// The check world's grass density reaches the feature model: with half the view on water, a
-// denser grass model fills more of ORB-SLAM2's 1000-keypoint budget.
+// The check world's grass density reaches the feature model: with a third of the view on
+// water, the default grass still fills most of ORB-SLAM2's 1000-keypoint budget (calibrated
+// against the image backend, docs/slam.md), 40 % of it does not.
 TEST(SlamCheck, GrassDensitySetsTheFeatureModelsCandidates) {
   StatusOr<Config> c = LoadExperimentConfig("", {});
   ASSERT_TRUE(c.ok());
@@ -69,12 +70,12 @@ TEST(SlamCheck, GrassDensitySetsTheFeatureModelsCandidates) {
   o.segment = 2.0;
   o.cases = {"half_water"};
   StatusOr<std::vector<SlamCheckResult>> base = RunSlamCheck(*c, o);
-  o.grass_keypoint_density = 3.0 * SlamCheckOptions{}.grass_keypoint_density;
-  StatusOr<std::vector<SlamCheckResult>> dense = RunSlamCheck(*c, o);
-  ASSERT_TRUE(base.ok() && dense.ok());
-  EXPECT_LT((*base)[0].mean_features, 800.0);
-  EXPECT_GT((*dense)[0].mean_features, (*base)[0].mean_features + 150.0);
-  EXPECT_LE((*dense)[0].mean_features, 1000.0);
+  o.grass_keypoint_density = 0.4 * SlamCheckOptions{}.grass_keypoint_density;
+  StatusOr<std::vector<SlamCheckResult>> sparse = RunSlamCheck(*c, o);
+  ASSERT_TRUE(base.ok() && sparse.ok());
+  EXPECT_GT((*base)[0].mean_features, 900.0);
+  EXPECT_LE((*base)[0].mean_features, 1000.0);
+  EXPECT_LT((*sparse)[0].mean_features, (*base)[0].mean_features - 150.0);
 }
 
 // sensing-check: the same case through both camera backends, side by side (issue 14).

@@ -101,13 +101,11 @@ double Observer::LandmarkNormal(std::uint64_t landmark_id) const {
 namespace {
 
 // One frame's random stream. Every draw of a frame comes from it, in an order that fixes every
-// record: the ground candidates, the stored landmarks, their water reflections (each a normal
-// and, if detected, a uniform), then per kept feature its pixel, ripple and disparity normals and
-// its descriptor's flip seed. The helpers that draw take it by reference: a copy, or a fresh
+// record: the ground candidates, the stored landmarks, their water reflections (a normal each),
+// then per kept feature its pixel, ripple and disparity normals and its descriptor's flip seed. The helpers that draw take it by reference: a copy, or a fresh
 // std::normal_distribution (which caches its second value), would change the stream.
 struct FrameRandom {
   std::mt19937_64 rng;
-  std::uniform_real_distribution<double> unit{0.0, 1.0};
   std::normal_distribution<double> normal{0.0, 1.0};
 };
 
@@ -148,7 +146,7 @@ class FrameObserver {
   ObservationSummary summary;
 
  private:
-  // Draws a normal, and a uniform if detected.
+  // Draws a normal.
   void Consider(const Landmark& l, const Reflection* reflection, FrameRandom& random);
   // This frame's ground landmarks that may be seen, into `ground_`. No draws.
   void GatherGround();
@@ -235,13 +233,17 @@ void FrameObserver::Consider(const Landmark& l, const Reflection* reflection, Fr
   const double blur = options_.exposure_time * velocity.norm();
   blur_total_ += blur;
   const double p = observer_.DetectionProbability(l.texture, cos_view, blur);
-  const double z = w_landmark_ * observer_.LandmarkNormal(l.id) + w_frame_ * random.normal(random.rng);
+  const double z_landmark = observer_.LandmarkNormal(l.id);
+  const double z = w_landmark_ * z_landmark + w_frame_ * random.normal(random.rng);
   if (0.5 * std::erfc(-z / std::sqrt(2.0)) >= p) return;  // Φ(z) >= P: not detected
+  const double strength = 0.5 * std::erfc(z_landmark / std::sqrt(2.0));  // 1 − Φ(z_l)
   const int col = std::min(static_cast<int>(uv.x() / K_.width * grids_.cols[octave]),
                            grids_.cols[octave] - 1);
   const int row = std::min(static_cast<int>(uv.y() / K_.height * grids_.rows[octave]),
                            grids_.rows[octave] - 1);
-  detected_.push_back({&l, p_c, uv, velocity, blur, p * random.unit(random.rng), octave,
+  // The response, like a corner's Harris score, is a property of the patch (z_l) scaled down
+  // by contrast, foreshortening and blur (P); the frame's part of z only decides detection.
+  detected_.push_back({&l, p_c, uv, velocity, blur, p * strength, octave,
                        grids_.offset[octave] + row * grids_.cols[octave] + col, reflection});
 }
 

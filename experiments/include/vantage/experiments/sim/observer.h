@@ -21,7 +21,8 @@
 //     landmark, z_f fresh per frame (ρ = detection_repeatability).
 //  5. Budget: ORB-SLAM2's per-level share of max_features (ORBextractor: N_o ∝ 1.2^-o), each
 //     level spread over a grid of about N_o cells visited round-robin by decreasing response
-//     (P × a uniform draw): a stand-in for ORBextractor's quadtree distribution.
+//     P − Φ(√ρ z_l + √(1−ρ) z_f) (step 4's margin: mostly a property of the landmark, as a
+//     corner's Harris score is): a stand-in for ORBextractor's quadtree distribution.
 //  6. Keypoint position: the blurred corner is found at its mid-exposure position
 //     (uv − ½·exposure·(u', v')), plus noise 1.2^o·(σ_persistent·n_(landmark, level) +
 //     σ_frame·n_frame): the persistent part stays while the level stays (a corner's detected

@@ -87,20 +87,24 @@ struct SurfaceModel {
 };
 
 // Defaults (docs/simulation.md gives the reasoning and what calibrates them).
-// Grass: 3.26 keypoints per 1000 px^2 at level 0 = 1000 candidates in a 640x480 view of grass
-// at level 0 alone, so every level of ORB-SLAM2's 1000-feature budget fills on grass (a capped
-// extractor on a rich texture); strong texture; repetitive: 16 prototypes, 20 % spread
-// (two unrelated grass patches of one prototype differ in ~82 of 256 bits, inside ORB-SLAM2's
-// TH_HIGH = 100). Textureless ground: 1 % of grass's keypoints with weak texture (cracks,
-// stains; a uniformly coloured ground plane gives FAST almost nothing). Objects (bark, foliage, carved stone): as dense as grass, distinctive descriptors.
+// Grass: 7.5 candidates per 1000 px^2 at level 0 (2300 in a 640x480 fronto-parallel view),
+// calibrated against the image backend (docs/slam.md, "Sensing check"): ORB's budget binds on
+// grass (FAST finds far more corners than it keeps), so a view that is one third water still
+// fills it, as OpenCV's ORB on the rendered grass does (944 of 1000 keypoints in the
+// slam-check's half_water case; the model gives 933 at 7, 957 at 8). Strong texture;
+// repetitive: 16 prototypes, 20 % spread (two unrelated grass patches of one prototype differ
+// in ~82 of 256 bits, inside ORB-SLAM2's TH_HIGH = 100). Textureless ground: 0.03, about ten
+// candidates in a full view, with weak texture (cracks, stains; a uniformly coloured ground
+// plane gives FAST almost nothing; the image backend finds < 50 keypoints there). Objects
+// (bark, foliage, carved stone): as dense as grass, distinctive descriptors.
 inline SurfaceModel DefaultGrassModel() {
-  return {3.26, 0.5, 1.0, 16, 0.2};
+  return {7.5, 0.5, 1.0, 16, 0.2};
 }
 inline SurfaceModel DefaultTexturelessModel() {
   return {0.03, 0.05, 0.3, 4, 0.25};
 }
 inline SurfaceModel DefaultObjectModel() {
-  return {3.26, 0.6, 1.0, 1, 0.5};
+  return {7.5, 0.6, 1.0, 1, 0.5};
 }
 
 struct Disc {

@@ -10,7 +10,7 @@
 //     bounds: {min: [-25, -18], max: [25, 18]}
 //     background: grass                      # grass | textureless | water
 //     surfaces:
-//       grass: {keypoint_density: 3.26, texture: [0.5, 1.0]}
+//       grass: {keypoint_density: 7.5, texture: [0.5, 1.0]}
 //       textureless: {keypoint_density: 0.03, texture: [0.05, 0.3]}
 //     terrain: {type: rough, base_height: 0, amplitude: 0.15, wavelength: 6, components: 6,
 //               hills: [{center: [0, 5], height: 1, radius: 1.5}]}
@@ -19,7 +19,7 @@
 //       - {name: pad, surface: textureless, polygon: [[0, 0], [4, 0], [4, 4]]}
 //     objects:
 //       - {name: oak, type: tree, position: [0, 0], trunk_radius: 0.25, trunk_height: 2.5,
-//          crown_radius: 1.8, keypoint_density: 3.26, texture: [0.6, 1.0]}
+//          crown_radius: 1.8, keypoint_density: 7.5, texture: [0.6, 1.0]}
 //       - {name: s1, type: stele, position: [3, 3], size: [1, 0.3, 2], yaw: 0.5}
 //   trajectory:
 //     closed: true
