@@ -35,15 +35,6 @@ find_package(embree 3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d imgcodecs)
 find_package(PNG REQUIRED)
 
-# Provenance for self-describing results (version, git SHA).
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE VANTAGE_GIT_SHA OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT VANTAGE_GIT_SHA)
-  set(VANTAGE_GIT_SHA "unknown")
-endif()
-
 # Module targets (docs/architecture.md). Arrows are links; a module sees only what it links,
 # and tests/structure (ctest module_dependencies) fails on an include that breaks this:
 #

@@ -15,8 +15,19 @@ set(vantage_core_include ${CMAKE_CURRENT_SOURCE_DIR}/include)
 vantage_module(common INCLUDE_ROOT ${vantage_core_include} HEADERS vantage/common/)
 target_include_directories(vantage_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
-configure_file(include/vantage/common/version.h.in
-               ${CMAKE_CURRENT_BINARY_DIR}/include/vantage/common/version.h @ONLY)
+# Provenance (version, git SHA; cmake/GitVersion.cmake), regenerated at every build and once
+# now, so that the header exists for the first build.
+set(vantage_version_args -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/include/vantage/common/version.h.in
+    -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/include/vantage/common/version.h
+    -DPROJECT_VERSION=${PROJECT_VERSION})
+execute_process(COMMAND ${CMAKE_COMMAND} ${vantage_version_args}
+                -P ${PROJECT_SOURCE_DIR}/cmake/GitVersion.cmake)
+add_custom_target(vantage_version_header
+  COMMAND ${CMAKE_COMMAND} ${vantage_version_args} -P ${PROJECT_SOURCE_DIR}/cmake/GitVersion.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/include/vantage/common/version.h
+  COMMENT "Provenance: git SHA" VERBATIM)
+add_dependencies(vantage_common vantage_version_header)
 
 vantage_module(io INCLUDE_ROOT ${vantage_core_include} HEADERS vantage/io/)
 target_link_libraries(vantage_io PUBLIC vantage::common Eigen3::Eigen)
