@@ -201,3 +201,9 @@ add_test(NAME world_reference_is_current
 add_test(NAME compare_results_script
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_results_test.sh
                  ${PROJECT_SOURCE_DIR}/scripts/compare_results.py)
+
+# Provenance: the binary names the commit it was built from (regenerated at every build, not
+# only at configure time; "-dirty" with uncommitted changes). Outside a git checkout: unknown.
+add_test(NAME version_names_the_built_commit
+         COMMAND sh -c "if ! sha=$(git -C \"$1\" rev-parse --short=12 HEAD 2>/dev/null); then echo unknown-ok; exit 0; fi; v=$(\"$0\" version) || exit 1; case \"$v\" in *\"(git $sha)\"*|*\"(git $sha-dirty)\"*) echo match;; *) echo \"mismatch: $v vs $sha\"; exit 1;; esac"
+                 $<TARGET_FILE:vantage> ${PROJECT_SOURCE_DIR})
