@@ -66,6 +66,14 @@ const OptionSchema<RenderOptions>& RenderOptions::Schema() {
                &O::far_distance)
           .Require({"texture_min_wavelength", "texture_max_wavelength"}, "min must be < max",
                    [](const O& o) { return o.texture_min_wavelength < o.texture_max_wavelength; })
+          // The texture's lattice coordinates (at most 2 far_distance / texture_min_wavelength
+          // cells from a batch's first point) are converted to int32.
+          .Require({"far_distance", "texture_min_wavelength"},
+                   "far_distance / texture_min_wavelength must be < 2^29",
+                   [](const O& o) {
+                     constexpr double kMaxCells = 536870912.0;  // 2^29
+                     return o.far_distance / o.texture_min_wavelength < kMaxCells;
+                   })
           .Require({}, "RenderOptions::sun_direction must be a finite non-zero vector",
                    [](const O& o) {
                      return o.sun_direction.allFinite() && o.sun_direction.norm() > 0.0;
@@ -142,17 +150,41 @@ RgbdImage Renderer::Render(const Eigen::Isometry3d& T_world_camera, const Camera
   std::size_t water = 0;
 
   // Shade each pixel; its depth z (noise-free, noise below) unless it sees water or is out of
-  // range.
+  // range. A row's ground texture is evaluated in one batch (FractalBatch) before shading.
   Impl::PrimaryRow row(W);
+  std::vector<Impl::Hit> hits(static_cast<std::size_t>(W));
+  std::vector<double> ground_noise(static_cast<std::size_t>(W));
+  std::vector<double> gx, gy, gfp, gout;
+  std::vector<int> gcol;
+  Impl::FractalScratch scratch;
   for (int v = 0; v < H; ++v) {
     m.TracePrimaryRow(origin, R, v, &row);
+    gx.clear();
+    gy.clear();
+    gfp.clear();
+    gcol.clear();
     for (int u = 0; u < W; ++u) {
+      const auto c = static_cast<std::size_t>(u);
+      const Impl::Hit& h = hits[c] = m.Resolve(origin, row.dirs[c], row.rays[c]);
+      if (h.material != Impl::Material::kGrass && h.material != Impl::Material::kTextureless)
+        continue;
+      gx.push_back(h.point.x());
+      gy.push_back(h.point.y());
+      gfp.push_back(m.Footprint(h, row.dirs[c], focal));
+      gcol.push_back(u);
+    }
+    gout.resize(gx.size());
+    m.FractalBatch(static_cast<int>(gx.size()), gx.data(), gy.data(), gfp.data(), gout.data(),
+                   &scratch);
+    for (std::size_t i = 0; i < gcol.size(); ++i)
+      ground_noise[static_cast<std::size_t>(gcol[i])] = gout[i];
+    for (int u = 0; u < W; ++u) {
+      const auto c = static_cast<std::size_t>(u);
       const std::size_t p = static_cast<std::size_t>(v) * W + u;
-      const Eigen::Vector3d& d = row.dirs[static_cast<std::size_t>(u)];
-      const Impl::Hit h = m.Resolve(origin, d, row.rays[static_cast<std::size_t>(u)]);
-      const Impl::Rgb c = m.Shade(h, d, focal);
-      for (int k = 0; k < 3; ++k) linear[3 * p + k] = c[static_cast<std::size_t>(k)];
-      z_true[p] = h.hit ? static_cast<float>(h.t / row.dnorm[static_cast<std::size_t>(u)]) : 0.0f;
+      const Impl::Hit& h = hits[c];
+      const Impl::Rgb col = m.Shade(h, row.dirs[c], focal, &ground_noise[c], &scratch);
+      for (int k = 0; k < 3; ++k) linear[3 * p + k] = col[static_cast<std::size_t>(k)];
+      z_true[p] = h.hit ? static_cast<float>(h.t / row.dnorm[c]) : 0.0f;
       if (h.hit && h.material == Impl::Material::kWater) {
         ++water;
         continue;  // no depth on water

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -53,12 +54,25 @@ struct Renderer::Impl {
     std::vector<double> dnorm;
   };
 
+  // Scratch arrays of FractalBatch (reused across calls: no allocation per pixel).
+  struct FractalScratch {
+    std::vector<float> x, y, inv_footprint, sum, sx, sy, w;
+    std::vector<int> corner;
+  };
+
   // Texture lattice: kLattice² uniform values in [−1, 1], wrapped (value noise). 256: a repeat
   // every 256 wavelengths, far beyond any view at every octave (rotated and offset per octave).
   static constexpr int kLattice = 256;
+  static constexpr int kLatticeStride = kLattice + 1;  // stored padded (BuildTexture)
   // Display encoding: sRGB-like gamma 1/2.2 through a lookup table of kGammaTable entries over
   // linear [0, 1].
   static constexpr int kGammaTable = 4096;
+  static constexpr double kMinFootprintCos = 0.05;  // see Footprint
+  // Per-frame depth noise: standard normals by the inverse CDF, Φ^-1 tabulated at kNormalTable
+  // bin centres and interpolated linearly (one hash and a lookup per pixel instead of
+  // Box–Muller's log, sqrt and sincos). 4096 bins: 16 KB (L1-resident); the tails end at
+  // |z| = 3.81, the variance is 0.9998 and the kurtosis 2.992 (numerically, over 2^20 uniforms).
+  static constexpr int kNormalTable = 4096;
 
   const World* world = nullptr;
   RenderOptions options;
@@ -80,6 +94,7 @@ struct Renderer::Impl {
   double noise_norm = 1.0;
   std::vector<float> persistent_depth_noise;  // per pixel, standard normal
   std::array<std::uint8_t, kGammaTable + 1> gamma{};
+  std::array<float, kNormalTable> inverse_normal_cdf{};
   Eigen::Vector3d sun;
 
   ~Impl();
@@ -102,16 +117,30 @@ struct Renderer::Impl {
   SurfaceClass SurfaceAt(double x, double y) const;
   // Band-limited fractal noise at surface coordinates (x, y) [m] for a pixel footprint [m];
   // roughly unit variance when every octave is resolved.
-  double Fractal(double x, double y, double footprint) const;
+  double Fractal(double x, double y, double footprint, FractalScratch* scratch) const;
+  // Fractal at n points at once, out[i] at (x[i], y[i]) for footprint[i]: octave by octave
+  // over the points (the loops vectorise; an image row's points need similar octaves).
+  void FractalBatch(int n, const double* x, const double* y, const double* footprint,
+                    double* out, FractalScratch* scratch) const;
   // Tri-planar fractal noise for object surfaces (no parametrisation needed).
-  double Fractal3(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double footprint) const;
+  double Fractal3(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double footprint,
+                  FractalScratch* scratch) const;
   static Rgb Scale(const std::array<float, 3>& c, double k);
   Rgb Sky(const Eigen::Vector3d& d) const;
-  double Footprint(const Hit& h, const Eigen::Vector3d& d, double focal) const;
-  // Colour of a hit seen along d, without reflections.
-  Rgb ShadeDiffuse(const Hit& h, const Eigen::Vector3d& d, double footprint) const;
+  // Pixel footprint [m] of a hit seen along d (defined here: inlined, also in renderer.cpp).
+  static double Footprint(const Hit& h, const Eigen::Vector3d& d, double focal) {
+    // Foreshortening taken as 1/√cos θ (the geometric mean of the two axes of the pixel's
+    // ellipse on the surface), with cos θ at least kMinFootprintCos (grazing rays).
+    const double c = std::max(kMinFootprintCos, std::abs(h.normal.dot(d)));
+    return h.t / focal / std::sqrt(c);
+  }
+  // Colour of a hit seen along d, without reflections; ground_noise: the Fractal of a ground
+  // hit if already computed (FractalBatch), else null.
+  Rgb ShadeDiffuse(const Hit& h, const Eigen::Vector3d& d, double footprint,
+                   const double* ground_noise, FractalScratch* scratch) const;
   // Colour of a hit seen along d, with the water's reflection.
-  Rgb Shade(const Hit& h, const Eigen::Vector3d& d, double focal) const;
+  Rgb Shade(const Hit& h, const Eigen::Vector3d& d, double focal, const double* ground_noise,
+            FractalScratch* scratch) const;
 
   // Sensor effects (sensor_effects.cpp).
   // Replaces each valid depth by the disparity model's noisy depth of frame `frame_index`.

@@ -14,6 +14,35 @@ constexpr double kDisplayGamma = 2.2;
 // Blur below this [px] is not rendered (a sub-half-pixel smear changes no FAST test).
 constexpr double kMinBlurPx = 0.5;
 
+// The standard normal CDF Φ and its density.
+double NormalCdf(double z) {
+  return 0.5 * std::erfc(-z / std::numbers::sqrt2);
+}
+double NormalPdf(double z) {
+  return std::exp(-0.5 * z * z) / std::sqrt(2.0 * std::numbers::pi);
+}
+
+// Φ^-1(p) for p in [0.5, 1) by Newton's method from `start` <= Φ^-1(p): Φ is concave there, so
+// the iterates rise monotonically to the root.
+double InverseNormalCdfUpper(double p, double start) {
+  constexpr int kMaxIterations = 100;
+  constexpr double kTolerance = 1e-13;
+  double z = start;
+  for (int i = 0; i < kMaxIterations; ++i) {
+    const double step = (p - NormalCdf(z)) / NormalPdf(z);
+    z += step;
+    if (std::abs(step) < kTolerance) break;
+  }
+  return z;
+}
+
+// round() without a libm call (the x86-64 baseline has no SSE4.1 roundsd); halves round up.
+double FastRound(double x) {
+  const auto i = static_cast<long long>(x);
+  const double f = static_cast<double>(x < static_cast<double>(i) ? i - 1 : i);  // floor(x)
+  return x - f >= 0.5 ? f + 1.0 : f;
+}
+
 // Adds the bilinear sample at (x, y) [px] (clamped to the image) of the W x H linear RGB image
 // to rgb[0..2].
 void AddBilinearSample(const std::vector<float>& linear, int W, int H, double x, double y,
@@ -46,6 +75,22 @@ Eigen::Vector2d ExposureTrack(const CameraIntrinsics& K, const CameraTwist& twis
                          exposure * K.fy * (-twist.linear.y() * inv_z - c.y() + yn * common));
 }
 
+// The standard normal of 32 uniform random bits through the inverse-CDF table (file-local, so
+// inlined, as FastRound).
+template <std::size_t M>
+float TableNormal(const std::array<float, M>& inverse_normal_cdf, std::uint32_t bits) {
+  constexpr int kNormalTable = static_cast<int>(M);
+  // u = (bits + 1/2) / 2^32 in (0, 1); x = u·M − 1/2 in table units, linear between entries
+  // (extrapolated by half a bin at either end).
+  constexpr double kTwoPow32 = 4294967296.0;
+  const double x = (static_cast<double>(bits) + 0.5) * (kNormalTable / kTwoPow32) - 0.5;
+  const int i = std::clamp(static_cast<int>(x), 0, kNormalTable - 2);  // x > -1: truncation ok
+  const double f = x - i;
+  const float a = inverse_normal_cdf[static_cast<std::size_t>(i)];
+  const float b = inverse_normal_cdf[static_cast<std::size_t>(i) + 1];
+  return static_cast<float>(a + f * (b - a));
+}
+
 }  // namespace
 
 void Renderer::Impl::BuildSensorTables() {
@@ -57,7 +102,16 @@ void Renderer::Impl::BuildSensorTables() {
   for (int k = 0; k <= kGammaTable; ++k)
     gamma[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(
         std::lround(255.0 * std::pow(static_cast<double>(k) / kGammaTable, 1.0 / kDisplayGamma)));
+  // Φ^-1 at the bin centres (k + 1/2)/M; symmetric, so the upper half is solved and mirrored.
+  constexpr int M = kNormalTable;
+  double z = 0.0;
+  for (int k = M / 2; k < M; ++k) {
+    z = InverseNormalCdfUpper((k + 0.5) / M, z);
+    inverse_normal_cdf[static_cast<std::size_t>(k)] = static_cast<float>(z);
+    inverse_normal_cdf[static_cast<std::size_t>(M - 1 - k)] = static_cast<float>(-z);
+  }
 }
+
 
 // The feature backend's disparity model (observer.h step 7).
 void Renderer::Impl::AddDepthNoise(int frame_index, std::vector<float>* depth) const {
@@ -65,26 +119,25 @@ void Renderer::Impl::AddDepthNoise(int frame_index, std::vector<float>* depth) c
   const CameraIntrinsics& K = s.intrinsics;
   std::vector<float>& z_out = *depth;
   const double fb = s.depth_focal * s.depth_baseline;
-  // Per-frame normals hashed from (frame seed, pixel pair): order-free; Box–Muller's two
-  // outputs serve the pixel pair (2q, 2q + 1).
+  const double inv_step = s.disparity_step > 0.0 ? 1.0 / s.disparity_step : 0.0;
+  // Per-frame normals hashed from (frame seed, pixel pair): order-free; the hash's two 32-bit
+  // halves give the pair (2q, 2q + 1) its two normals through the inverse-CDF table.
   const std::uint64_t frame_seed = internal::MixSeed(seed, static_cast<std::uint64_t>(frame_index));
-  double pair_normal[2] = {0.0, 0.0};
-  for (std::size_t p = 0; p < z_out.size(); ++p) {
-    if (z_out[p] <= 0.0f) continue;
-    if (p % 2 == 0 || z_out[p - 1] <= 0.0f) {
-      const std::uint64_t a = internal::HashKey(frame_seed, p / 2);
-      const double r = std::sqrt(-2.0 * std::log(internal::UnitOpen(a)));
-      const double theta = 2.0 * std::numbers::pi * internal::UnitOpen(internal::SplitMix64(a));
-      pair_normal[0] = r * std::cos(theta);
-      pair_normal[1] = r * std::sin(theta);
+  for (std::size_t q = 0; 2 * q < z_out.size(); ++q) {
+    const std::size_t p0 = 2 * q, p1 = std::min(p0 + 1, z_out.size() - 1);
+    if (z_out[p0] <= 0.0f && z_out[p1] <= 0.0f) continue;
+    const std::uint64_t a = internal::HashKey(frame_seed, q);
+    for (std::size_t p = p0; p <= p1; ++p) {
+      if (z_out[p] <= 0.0f) continue;
+      constexpr int kHalfBits = 32;
+      const auto bits = static_cast<std::uint32_t>(p == p0 ? a : a >> kHalfBits);
+      double disparity = fb / z_out[p] + s.disparity_noise_persistent * persistent_depth_noise[p] +
+                         s.disparity_noise_frame * TableNormal(inverse_normal_cdf, bits);
+      if (s.disparity_step > 0.0)
+        disparity = FastRound(disparity * inv_step) * s.disparity_step;
+      const double z = disparity > 0.0 ? (1.0 + s.depth_scale_error) * fb / disparity : 0.0;
+      z_out[p] = (z >= K.min_range && z <= K.max_range) ? static_cast<float>(z) : 0.0f;
     }
-    const double frame_normal = pair_normal[p % 2];
-    double disparity = fb / z_out[p] + s.disparity_noise_persistent * persistent_depth_noise[p] +
-                       s.disparity_noise_frame * frame_normal;
-    if (s.disparity_step > 0.0)
-      disparity = std::round(disparity / s.disparity_step) * s.disparity_step;
-    const double z = disparity > 0.0 ? (1.0 + s.depth_scale_error) * fb / disparity : 0.0;
-    z_out[p] = (z >= K.min_range && z <= K.max_range) ? static_cast<float>(z) : 0.0f;
   }
 }
 

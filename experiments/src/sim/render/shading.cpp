@@ -14,9 +14,6 @@ constexpr double kLatticeSigma = 0.57735026918962573;
 // below kFadeZero (Nyquist: 2 samples per wavelength).
 constexpr double kFadeFull = 4.0;
 constexpr double kFadeZero = 2.0;
-// The footprint's foreshortening is taken as 1/√cos θ (the geometric mean of the two axes of
-// the pixel's ellipse on the surface), with cos θ at least this (grazing rays).
-constexpr double kMinFootprintCos = 0.05;
 
 // Albedos (linear RGB) of the surface kinds and the sky: plausible colours; only the luminance
 // contrast matters to ORB.
@@ -28,29 +25,45 @@ constexpr std::array<float, 3> kFoliageAlbedo = {0.14f, 0.30f, 0.08f};
 constexpr std::array<float, 3> kSkyHorizon = {0.80f, 0.85f, 0.92f};
 constexpr std::array<float, 3> kSkyZenith = {0.35f, 0.50f, 0.85f};
 
-// floor() as an integer without a libm call (the x86-64 baseline has no SSE4.1 roundsd).
-// File-local (and so inlined: the library is position-independent code, where GCC does not
-// inline calls to a member function that another module could interpose), as ValueNoise.
-long long FastFloor(double x) {
-  const auto i = static_cast<long long>(x);
-  return x < static_cast<double>(i) ? i - 1 : i;
+// floor() as an integer without a libm call (the x86-64 baseline has no SSE4.1 roundps); in
+// float and int32, which GCC vectorises with SSE2 (four lanes; double -> int32 it does not).
+int FloorInt(float x) {
+  const int i = static_cast<int>(x);
+  return i - (x < static_cast<float>(i) ? 1 : 0);
 }
 
-// Value noise at (x, y) [lattice cells] of the kLattice x kLattice wrapped lattice: bilinear in
-// the smoothstepped cell coordinates.
-template <int kLattice>
-double ValueNoise(const float* lattice, double x, double y) {
-  const long long fx = FastFloor(x), fy = FastFloor(y);
-  const int ix = static_cast<int>(fx & (kLattice - 1));
-  const int iy = static_cast<int>(fy & (kLattice - 1));
-  const int ix1 = (ix + 1) & (kLattice - 1), iy1 = (iy + 1) & (kLattice - 1);
-  const double tx = x - static_cast<double>(fx), ty = y - static_cast<double>(fy);
-  const double sx = tx * tx * (3.0 - 2.0 * tx), sy = ty * ty * (3.0 - 2.0 * ty);
-  const float* r0 = &lattice[static_cast<std::size_t>(iy) * kLattice];
-  const float* r1 = &lattice[static_cast<std::size_t>(iy1) * kLattice];
-  const double a = r0[ix] + sx * (r0[ix1] - r0[ix]);
-  const double b = r1[ix] + sx * (r1[ix1] - r1[ix]);
-  return a + sy * (b - a);
+// One octave's lattice cell (corner: index of its lower-left value in the padded lattice),
+// smoothstepped offsets (sx, sy) and fade weight w at n points (x, y) [m, relative to the
+// batch's first point]; a function of its own so that GCC vectorises it (restrict parameters).
+struct OctaveFrame {
+  float cos_f, sin_f;  // rotation times frequency
+  float base_u, base_v;  // lattice coordinates of the batch's first point, in [0, kLattice)
+  float wavelength;
+};
+template <int kLattice, int kLatticeStride>
+void OctaveCells(std::size_t n, const float* __restrict x, const float* __restrict y,
+                 const float* __restrict inv_footprint, OctaveFrame o, float* __restrict sx,
+                 float* __restrict sy, float* __restrict w, int* __restrict corner) {
+  constexpr float kFadeScale = 1.0f / static_cast<float>(kFadeFull - kFadeZero);
+  constexpr auto kFadeZeroF = static_cast<float>(kFadeZero);
+  // row · kLatticeStride as row · kLattice + row: a shift and an add (SSE2 has no 32-bit
+  // vector multiply).
+  static_assert(kLatticeStride == kLattice + 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    // |u|, |v| < 2 far_distance / texture_min_wavelength + kLattice: within int32
+    // (RenderOptions::Schema).
+    const float u = o.cos_f * x[i] - o.sin_f * y[i] + o.base_u;
+    const float v = o.sin_f * x[i] + o.cos_f * y[i] + o.base_v;
+    const int fu = FloorInt(u), fv = FloorInt(v);
+    const float tx = u - static_cast<float>(fu), ty = v - static_cast<float>(fv);
+    sx[i] = tx * tx * (3.0f - 2.0f * tx);
+    sy[i] = ty * ty * (3.0f - 2.0f * ty);
+    const int row = fv & (kLattice - 1);
+    corner[i] = row * kLattice + row + (fu & (kLattice - 1));
+    // The octave's fade: 0 where unresolved (min/max, not std::clamp: GCC vectorises these).
+    w[i] = std::min(std::max((o.wavelength * inv_footprint[i] - kFadeZeroF) * kFadeScale, 0.0f),
+                    1.0f);
+  }
 }
 
 }  // namespace
@@ -97,8 +110,15 @@ Status Renderer::Impl::BuildSurfaceRaster() {
 
 void Renderer::Impl::BuildTexture() {
   internal::SplitMixStream rng{seed};
-  lattice.resize(static_cast<std::size_t>(kLattice) * kLattice);
-  for (float& x : lattice) x = static_cast<float>(2.0 * rng.Uniform() - 1.0);
+  // The kLattice² values in the order the stream draws them, then padded to (kLattice + 1)²
+  // with the wrapped first row and column: a cell's four corners need no wrapping.
+  std::vector<float> values(static_cast<std::size_t>(kLattice) * kLattice);
+  for (float& x : values) x = static_cast<float>(2.0 * rng.Uniform() - 1.0);
+  lattice.resize(static_cast<std::size_t>(kLatticeStride) * kLatticeStride);
+  for (int j = 0; j < kLatticeStride; ++j)
+    for (int i = 0; i < kLatticeStride; ++i)
+      lattice[static_cast<std::size_t>(j) * kLatticeStride + i] =
+          values[static_cast<std::size_t>(j % kLattice) * kLattice + i % kLattice];
   for (double lambda = options.texture_max_wavelength; lambda >= options.texture_min_wavelength;
        lambda *= 0.5) {
     const double a = 2.0 * std::numbers::pi * rng.Uniform();
@@ -108,28 +128,82 @@ void Renderer::Impl::BuildTexture() {
   noise_norm = 1.0 / (kLatticeSigma * std::sqrt(static_cast<double>(octaves.size())));
 }
 
-double Renderer::Impl::Fractal(double x, double y, double footprint) const {
-  double sum = 0.0;
-  const double inv_footprint = 1.0 / footprint;
-  for (const Octave& o : octaves) {
-    const double ratio = o.wavelength * inv_footprint;
-    if (ratio <= kFadeZero) break;  // octaves are ordered by decreasing wavelength
-    const double w = std::min(1.0, (ratio - kFadeZero) / (kFadeFull - kFadeZero));
-    const double u = o.cos_f * x - o.sin_f * y + o.offset_x;
-    const double v = o.sin_f * x + o.cos_f * y + o.offset_y;
-    sum += w * ValueNoise<kLattice>(lattice.data(), u, v);
+void Renderer::Impl::FractalBatch(int n, const double* x, const double* y,
+                                  const double* footprint, double* out,
+                                  FractalScratch* scratch) const {
+  if (n <= 0) return;
+  const auto count = static_cast<std::size_t>(n);
+  scratch->x.resize(count);
+  scratch->y.resize(count);
+  scratch->inv_footprint.resize(count);
+  scratch->sum.resize(count);
+  scratch->sx.resize(count);
+  scratch->sy.resize(count);
+  scratch->w.resize(count);
+  scratch->corner.resize(count);
+  // __restrict: the arrays are distinct (GCC vectorises only then).
+  float* __restrict xr = scratch->x.data();
+  float* __restrict yr = scratch->y.data();
+  float* __restrict inv_fp = scratch->inv_footprint.data();
+  float* __restrict sum = scratch->sum.data();
+  float* __restrict sxs = scratch->sx.data();
+  float* __restrict sys = scratch->sy.data();
+  float* __restrict ws = scratch->w.data();
+  int* __restrict corner = scratch->corner.data();
+  // Float lanes hold coordinates relative to the batch's first point (its neighbours in an
+  // image row: metres, not the world's tens of metres), so float keeps ~1e-4 cell even at the
+  // finest octave; each octave's offset at that point is reduced modulo the lattice in double.
+  const double x0 = x[0], y0 = y[0];
+  double max_inv_fp = 0.0;
+  for (std::size_t i = 0; i < count; ++i) {
+    xr[i] = static_cast<float>(x[i] - x0);
+    yr[i] = static_cast<float>(y[i] - y0);
+    inv_fp[i] = static_cast<float>(1.0 / footprint[i]);
+    max_inv_fp = std::max(max_inv_fp, 1.0 / footprint[i]);
+    sum[i] = 0.0f;
   }
-  return sum * noise_norm;
+  const float* __restrict lat = lattice.data();
+  for (const Octave& o : octaves) {
+    // Octaves are ordered by decreasing wavelength: once the finest footprint of the batch
+    // does not resolve one, none of the rest is resolved either.
+    if (o.wavelength * max_inv_fp <= kFadeZero) break;
+    auto wrap = [](double c) { return c - kLattice * std::floor(c / kLattice); };
+    const auto bu = static_cast<float>(wrap(o.cos_f * x0 - o.sin_f * y0 + o.offset_x));
+    const auto bv = static_cast<float>(wrap(o.sin_f * x0 + o.cos_f * y0 + o.offset_y));
+    const auto cf = static_cast<float>(o.cos_f), sf = static_cast<float>(o.sin_f);
+    const auto lambda = static_cast<float>(o.wavelength);
+    // Lattice cells, smoothstepped offsets and fade weights (vectorised), ...
+    OctaveCells<kLattice, kLatticeStride>(count, xr, yr, inv_fp, {cf, sf, bu, bv, lambda}, sxs, sys, ws, corner);
+    // ... then the bilinear value noise: the lattice loads are scalar (SSE2 has no gather).
+    for (std::size_t i = 0; i < count; ++i) {
+      const float* r0 = lat + corner[i];
+      const float* r1 = r0 + kLatticeStride;
+      const float a = r0[0] + sxs[i] * (r0[1] - r0[0]);
+      const float b = r1[0] + sxs[i] * (r1[1] - r1[0]);
+      sum[i] += ws[i] * (a + sys[i] * (b - a));
+    }
+  }
+  for (std::size_t i = 0; i < count; ++i) out[i] = sum[i] * noise_norm;
+}
+
+double Renderer::Impl::Fractal(double x, double y, double footprint,
+                               FractalScratch* scratch) const {
+  double out = 0.0;
+  FractalBatch(1, &x, &y, &footprint, &out, scratch);
+  return out;
 }
 
 double Renderer::Impl::Fractal3(const Eigen::Vector3d& p, const Eigen::Vector3d& n,
-                                double footprint) const {
+                                double footprint, FractalScratch* scratch) const {
   const Eigen::Vector3d w = n.cwiseAbs();
   const double s = w.sum();
-  return (w.x() * Fractal(p.y(), p.z(), footprint) +
-          w.y() * Fractal(p.x() + 17.0, p.z(), footprint) +
-          w.z() * Fractal(p.x(), p.y() + 31.0, footprint)) /
-         s;
+  // The three planes' projections in one batch.
+  const double x[3] = {p.y(), p.x() + 17.0, p.x()};
+  const double y[3] = {p.z(), p.z(), p.y() + 31.0};
+  const double fp[3] = {footprint, footprint, footprint};
+  double f[3];
+  FractalBatch(3, x, y, fp, f, scratch);
+  return (w.x() * f[0] + w.y() * f[1] + w.z() * f[2]) / s;
 }
 
 Renderer::Impl::Rgb Renderer::Impl::Scale(const std::array<float, 3>& c, double k) {
@@ -144,35 +218,33 @@ Renderer::Impl::Rgb Renderer::Impl::Sky(const Eigen::Vector3d& d) const {
   return c;
 }
 
-double Renderer::Impl::Footprint(const Hit& h, const Eigen::Vector3d& d, double focal) const {
-  const double c = std::max(kMinFootprintCos, std::abs(h.normal.dot(d)));
-  return h.t / focal / std::sqrt(c);
-}
-
 Renderer::Impl::Rgb Renderer::Impl::ShadeDiffuse(const Hit& h, const Eigen::Vector3d& d,
-                                                 double footprint) const {
+                                                 double footprint, const double* ground_noise,
+                                                 FractalScratch* scratch) const {
   const double light = options.ambient + (1.0 - options.ambient) * std::max(0.0, h.normal.dot(sun));
   double contrast = 0.0, noise = 0.0;
   const std::array<float, 3>* albedo = &kGrassAlbedo;
   switch (h.material) {
     case Material::kGrass:
       contrast = options.grass_contrast;
-      noise = Fractal(h.point.x(), h.point.y(), footprint);
+      noise = ground_noise != nullptr ? *ground_noise
+                                      : Fractal(h.point.x(), h.point.y(), footprint, scratch);
       break;
     case Material::kTextureless:
       albedo = &kTexturelessAlbedo;
       contrast = options.textureless_contrast;
-      noise = Fractal(h.point.x(), h.point.y(), footprint);
+      noise = ground_noise != nullptr ? *ground_noise
+                                      : Fractal(h.point.x(), h.point.y(), footprint, scratch);
       break;
     case Material::kBark:
       albedo = &kBarkAlbedo;
       contrast = options.bark_contrast;
-      noise = Fractal3(h.point, h.normal, footprint);
+      noise = Fractal3(h.point, h.normal, footprint, scratch);
       break;
     case Material::kFoliage:
       albedo = &kFoliageAlbedo;
       contrast = options.foliage_contrast;
-      noise = Fractal3(h.point, h.normal, footprint);
+      noise = Fractal3(h.point, h.normal, footprint, scratch);
       break;
     case Material::kWater:
       return Scale(kWaterBody, light);
@@ -182,11 +254,12 @@ Renderer::Impl::Rgb Renderer::Impl::ShadeDiffuse(const Hit& h, const Eigen::Vect
   return Scale(*albedo, light * std::clamp(1.0 + contrast * noise, 0.0, 2.0));
 }
 
-Renderer::Impl::Rgb Renderer::Impl::Shade(const Hit& h, const Eigen::Vector3d& d,
-                                          double focal) const {
+Renderer::Impl::Rgb Renderer::Impl::Shade(const Hit& h, const Eigen::Vector3d& d, double focal,
+                                          const double* ground_noise,
+                                          FractalScratch* scratch) const {
   if (!h.hit) return Sky(d);
-  const double footprint = Footprint(h, d, focal);
-  if (h.material != Material::kWater) return ShadeDiffuse(h, d, footprint);
+  if (h.material != Material::kWater)
+    return ShadeDiffuse(h, d, Footprint(h, d, focal), ground_noise, scratch);
   // Still water is level, whatever the slope of the terrain mesh it is drawn on: a mirror tilted
   // with the ground would, at grazing incidence, send its reflected rays over the bumps ahead,
   // alternately into the sky and onto the ground, a high-contrast pattern that ORB takes for
@@ -211,7 +284,7 @@ Renderer::Impl::Rgb Renderer::Impl::Shade(const Hit& h, const Eigen::Vector3d& d
   } else {
     Hit total = rh;
     total.t += h.t;  // the footprint grows along the whole path
-    seen = ShadeDiffuse(rh, r, Footprint(total, r, focal));
+    seen = ShadeDiffuse(rh, r, Footprint(total, r, focal), nullptr, scratch);
   }
   Rgb c;
   for (int k = 0; k < 3; ++k) c[k] = static_cast<float>(R * seen[k] + (1.0 - R) * body[k]);
