@@ -151,9 +151,9 @@ struct Renderer::Impl {
                                 const CameraTwist& twist) const;
 
   std::uint8_t Encode(float linear) const {
-    const double x = std::clamp(static_cast<double>(linear), 0.0, 1.0);
-    // x >= 0: truncating x·N + 0.5 rounds half up, bit for bit as the frames were rendered.
-    return gamma[static_cast<std::size_t>(x * kGammaTable + 0.5)];  // NOLINT(bugprone-incorrect-roundings)
+    const float x = std::min(std::max(linear, 0.0f), 1.0f);
+    // x >= 0: truncating x·N + 0.5 rounds half up.
+    return gamma[static_cast<std::size_t>(x * kGammaTable + 0.5f)];  // NOLINT(bugprone-incorrect-roundings)
   }
 };
 

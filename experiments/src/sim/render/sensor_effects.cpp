@@ -36,39 +36,36 @@ double InverseNormalCdfUpper(double p, double start) {
   return z;
 }
 
-// round() without a libm call (the x86-64 baseline has no SSE4.1 roundsd); halves round up.
-double FastRound(double x) {
-  const auto i = static_cast<long long>(x);
-  const double f = static_cast<double>(x < static_cast<double>(i) ? i - 1 : i);  // floor(x)
-  return x - f >= 0.5 ? f + 1.0 : f;
+// round() without a libm call (the x86-64 baseline has no SSE4.1 roundsd), as floor(x + 1/2)
+// (halves round up) and branch-free: which way a noisy disparity rounds is a coin toss, a
+// mispredicted branch per pixel.
+long long FastRound(double x) {
+  const double y = x + 0.5;
+  const auto i = static_cast<long long>(y);
+  return i - static_cast<long long>(y < static_cast<double>(i));
 }
 
-// Adds the bilinear sample at (x, y) [px] (clamped to the image) of the W x H linear RGB image
-// to rgb[0..2].
-void AddBilinearSample(const std::vector<float>& linear, int W, int H, double x, double y,
-                       float* rgb) {
-  x = std::clamp(x, 0.0, W - 1.0);
-  y = std::clamp(y, 0.0, H - 1.0);
+// Adds the bilinear sample at (x, y) [px] of the W x H linear RGB image to acc[0..2]; (x, y)
+// within [0, W − 1] x [0, H − 1]. Float: the image is float, and a sample's weights serve its
+// three channels.
+void AddBilinearSample(const float* linear, int W, int H, float x, float y, float* acc) {
   const int x0 = std::min(static_cast<int>(x), W - 2), y0 = std::min(static_cast<int>(y), H - 2);
-  const double tx = x - x0, ty = y - y0;
+  const float tx = x - static_cast<float>(x0), ty = y - static_cast<float>(y0);
+  const float* r0 = linear + 3 * (static_cast<std::size_t>(y0) * W + x0);
+  const float* r1 = r0 + 3 * static_cast<std::size_t>(W);
   for (int k = 0; k < 3; ++k) {
-    auto at = [&](int xx, int yy) {
-      return linear[3 * (static_cast<std::size_t>(yy) * W + xx) + k];
-    };
-    const double a = at(x0, y0) + tx * (at(x0 + 1, y0) - at(x0, y0));
-    const double b = at(x0, y0 + 1) + tx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
-    rgb[k] += static_cast<float>(a + ty * (b - a));
+    const float a = r0[k] + tx * (r0[3 + k] - r0[k]);
+    const float b = r1[k] + tx * (r1[3 + k] - r1[k]);
+    acc[k] += a + ty * (b - a);
   }
 }
 
-// The image-space track [px] of pixel (u, v) at sharp depth z_true (0: none, taken as
-// far_distance) over the exposure. Observer::ImageVelocity written out for
-// p_c = z·(x_n, y_n, 1): with c = ω × (x_n, y_n, 1),
+// The image-space track [px] over the exposure of the pixel at normalised coordinates
+// (x_n, y_n) = ((u − cx)/fx, (v − cy)/fy) and inverse sharp depth inv_z. Observer::ImageVelocity
+// written out for p_c = z·(x_n, y_n, 1): with c = ω × (x_n, y_n, 1),
 // u' = fx (−v_x/z − c_x + x_n (v_z/z + c_z)), v' = fy (−v_y/z − c_y + y_n (v_z/z + c_z)).
 Eigen::Vector2d ExposureTrack(const CameraIntrinsics& K, const CameraTwist& twist, double exposure,
-                              double far_distance, int u, int v, float z_true) {
-  const double inv_z = 1.0 / (z_true > 0.0f ? z_true : far_distance);
-  const double xn = (u - K.cx) / K.fx, yn = (v - K.cy) / K.fy;
+                              double xn, double yn, double inv_z) {
   const Eigen::Vector3d c = twist.angular.cross(Eigen::Vector3d(xn, yn, 1.0));
   const double common = twist.linear.z() * inv_z + c.z();
   return Eigen::Vector2d(exposure * K.fx * (-twist.linear.x() * inv_z - c.x() + xn * common),
@@ -134,7 +131,7 @@ void Renderer::Impl::AddDepthNoise(int frame_index, std::vector<float>* depth) c
       double disparity = fb / z_out[p] + s.disparity_noise_persistent * persistent_depth_noise[p] +
                          s.disparity_noise_frame * TableNormal(inverse_normal_cdf, bits);
       if (s.disparity_step > 0.0)
-        disparity = FastRound(disparity * inv_step) * s.disparity_step;
+        disparity = static_cast<double>(FastRound(disparity * inv_step)) * s.disparity_step;
       const double z = disparity > 0.0 ? (1.0 + s.depth_scale_error) * fb / disparity : 0.0;
       z_out[p] = (z >= K.min_range && z <= K.max_range) ? static_cast<float>(z) : 0.0f;
     }
@@ -150,20 +147,49 @@ std::vector<float> Renderer::Impl::MotionBlur(const std::vector<float>& linear,
   const bool moving = twist.linear.squaredNorm() > 0.0 || twist.angular.squaredNorm() > 0.0;
   if (!options.motion_blur || !(exposure > 0.0) || !moving) return {};
   std::vector<float> blurred = linear;
+  const float x_max = static_cast<float>(W - 1), y_max = static_cast<float>(H - 1);
+  // Per-pixel divisions hoisted: normalised coordinates by column and row, 1/k by sample
+  // count (the set-up, not the sampling, dominated a perf profile).
+  std::vector<double> xn(static_cast<std::size_t>(W)), yn(static_cast<std::size_t>(H));
+  for (int u = 0; u < W; ++u) xn[static_cast<std::size_t>(u)] = (u - K.cx) / K.fx;
+  for (int v = 0; v < H; ++v) yn[static_cast<std::size_t>(v)] = (v - K.cy) / K.fy;
+  std::vector<float> inverse(static_cast<std::size_t>(options.max_blur_samples) + 1, 0.0f);
+  for (std::size_t k = 1; k < inverse.size(); ++k) inverse[k] = 1.0f / static_cast<float>(k);
+  const auto inv_far = static_cast<float>(1.0 / options.far_distance);
+  const auto min_blur_sq = static_cast<float>(kMinBlurPx * kMinBlurPx);
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u) {
       const std::size_t p = static_cast<std::size_t>(v) * W + u;
-      const Eigen::Vector2d track =
-          ExposureTrack(K, twist, exposure, options.far_distance, u, v, z_true[p]);
-      const double b = track.norm();
-      if (b < kMinBlurPx) continue;
-      const int n = std::min(options.max_blur_samples, static_cast<int>(std::ceil(b)) + 1);
+      const float z = z_true[p];
+      const float inv_z = z > 0.0f ? 1.0f / z : inv_far;  // no hit: at far_distance
+      const Eigen::Vector2d track = ExposureTrack(K, twist, exposure, xn[static_cast<std::size_t>(u)],
+                                                  yn[static_cast<std::size_t>(v)], inv_z);
+      const auto b_sq = static_cast<float>(track.squaredNorm());
+      if (b_sq < min_blur_sq) continue;
+      // ceil(b) + 1 samples; ceil as an integer (no libm call on the SSE2 baseline) of b capped
+      // at the sample limit (which caps n anyway).
+      const float b = std::min(std::sqrt(b_sq), static_cast<float>(options.max_blur_samples));
+      const int b_floor = static_cast<int>(b);
+      const int b_ceil = b_floor + (static_cast<float>(b_floor) < b ? 1 : 0);
+      const int n = std::min(options.max_blur_samples, b_ceil + 1);
+      const float step = inverse[static_cast<std::size_t>(n - 1)];
+      const auto dx = static_cast<float>(track.x()) * step;
+      const auto dy = static_cast<float>(track.y()) * step;
+      const auto fu = static_cast<float>(u), fv = static_cast<float>(v);
+      // Samples outside the image are clamped to its border; a track inside needs no clamps.
+      const auto ex = static_cast<float>(u + track.x()), ey = static_cast<float>(v + track.y());
+      const bool inside = ex >= 0.0f && ex <= x_max && ey >= 0.0f && ey <= y_max;
       float acc[3] = {0.0f, 0.0f, 0.0f};
       for (int s = 0; s < n; ++s) {
-        const double f = static_cast<double>(s) / (n - 1);
-        AddBilinearSample(linear, W, H, u + f * track.x(), v + f * track.y(), acc);
+        float x = fu + static_cast<float>(s) * dx, y = fv + static_cast<float>(s) * dy;
+        if (!inside) {
+          x = std::clamp(x, 0.0f, x_max);
+          y = std::clamp(y, 0.0f, y_max);
+        }
+        AddBilinearSample(linear.data(), W, H, x, y, acc);
       }
-      for (int k = 0; k < 3; ++k) blurred[3 * p + k] = acc[k] / static_cast<float>(n);
+      const float mean = inverse[static_cast<std::size_t>(n)];
+      for (int k = 0; k < 3; ++k) blurred[3 * p + k] = acc[k] * mean;
     }
   return blurred;
 }
