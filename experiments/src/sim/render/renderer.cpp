@@ -154,7 +154,7 @@ RgbdImage Renderer::Render(const Eigen::Isometry3d& T_world_camera, const Camera
   Impl::PrimaryRow row(W);
   std::vector<Impl::Hit> hits(static_cast<std::size_t>(W));
   std::vector<double> ground_noise(static_cast<std::size_t>(W));
-  std::vector<double> gx, gy, gfp, gout;
+  std::vector<double> gx, gy, gfp, gout;  // ground points: x, y, 1/footprint, texture
   std::vector<int> gcol;
   Impl::FractalScratch scratch;
   for (int v = 0; v < H; ++v) {
@@ -170,7 +170,7 @@ RgbdImage Renderer::Render(const Eigen::Isometry3d& T_world_camera, const Camera
         continue;
       gx.push_back(h.point.x());
       gy.push_back(h.point.y());
-      gfp.push_back(m.Footprint(h, row.dirs[c], focal));
+      gfp.push_back(m.InverseFootprint(h, row.dirs[c], focal));
       gcol.push_back(u);
     }
     gout.resize(gx.size());
@@ -201,7 +201,10 @@ RgbdImage Renderer::Render(const Eigen::Isometry3d& T_world_camera, const Camera
   const std::vector<float> blurred = m.MotionBlur(linear, z_true, twist);
   const std::vector<float>& final_linear = blurred.empty() ? linear : blurred;
   out.rgb.resize(3 * N);
-  for (std::size_t q = 0; q < 3 * N; ++q) out.rgb[q] = m.Encode(final_linear[q]);
+  // Local pointers: a byte store may alias anything, so GCC would reload the vectors' data.
+  std::uint8_t* rgb = out.rgb.data();
+  const float* lin = final_linear.data();
+  for (std::size_t q = 0; q < 3 * N; ++q) rgb[q] = m.Encode(lin[q]);
   return out;
 }
 

@@ -118,9 +118,10 @@ struct Renderer::Impl {
   // Band-limited fractal noise at surface coordinates (x, y) [m] for a pixel footprint [m];
   // roughly unit variance when every octave is resolved.
   double Fractal(double x, double y, double footprint, FractalScratch* scratch) const;
-  // Fractal at n points at once, out[i] at (x[i], y[i]) for footprint[i]: octave by octave
-  // over the points (the loops vectorise; an image row's points need similar octaves).
-  void FractalBatch(int n, const double* x, const double* y, const double* footprint,
+  // Fractal at n points at once, out[i] at (x[i], y[i]) for footprint 1/inv_footprint[i]:
+  // octave by octave over the points (the loops vectorise; an image row's points need similar
+  // octaves).
+  void FractalBatch(int n, const double* x, const double* y, const double* inv_footprint,
                     double* out, FractalScratch* scratch) const;
   // Tri-planar fractal noise for object surfaces (no parametrisation needed).
   double Fractal3(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double footprint,
@@ -133,6 +134,13 @@ struct Renderer::Impl {
     // ellipse on the surface), with cos θ at least kMinFootprintCos (grazing rays).
     const double c = std::max(kMinFootprintCos, std::abs(h.normal.dot(d)));
     return h.t / focal / std::sqrt(c);
+  }
+  // 1 / Footprint with one division, in float (the texture's lanes are float; sqrtss and
+  // divss take about half the cycles of their double forms).
+  static float InverseFootprint(const Hit& h, const Eigen::Vector3d& d, double focal) {
+    const float c = std::max(static_cast<float>(kMinFootprintCos),
+                             static_cast<float>(std::abs(h.normal.dot(d))));
+    return static_cast<float>(focal) * std::sqrt(c) / static_cast<float>(h.t);
   }
   // Colour of a hit seen along d, without reflections; ground_noise: the Fractal of a ground
   // hit if already computed (FractalBatch), else null.

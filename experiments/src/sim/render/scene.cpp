@@ -256,15 +256,18 @@ void Renderer::Impl::TracePrimaryRow(const Eigen::Vector3d& origin, const Eigen:
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   RTCRayHit16 packet;
+  // One division per pixel (the set-up's divisions showed in a perf profile).
+  const double inv_fx = 1.0 / K.fx;
+  const double yn = (v - K.cy) / K.fy;
   for (int u0 = 0; u0 < W; u0 += kPacket) {
     alignas(64) int valid[kPacket];  // Embree loads the mask aligned
     for (int l = 0; l < kPacket; ++l) {
       const int u = u0 + l;
       valid[l] = u < W ? -1 : 0;
       if (u >= W) continue;
-      const Eigen::Vector3d d_c((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
+      const Eigen::Vector3d d_c((u - K.cx) * inv_fx, yn, 1.0);
       const double n = d_c.norm();
-      const Eigen::Vector3d d = R * (d_c / n);
+      const Eigen::Vector3d d = R * (d_c * (1.0 / n));
       row->dirs[static_cast<std::size_t>(u)] = d;
       row->dnorm[static_cast<std::size_t>(u)] = n;
       packet.ray.org_x[l] = static_cast<float>(origin.x());

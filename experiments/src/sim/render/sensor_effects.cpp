@@ -117,6 +117,9 @@ void Renderer::Impl::AddDepthNoise(int frame_index, std::vector<float>* depth) c
   std::vector<float>& z_out = *depth;
   const double fb = s.depth_focal * s.depth_baseline;
   const double inv_step = s.disparity_step > 0.0 ? 1.0 / s.disparity_step : 0.0;
+  // The ideal disparity's division in float (divss: about half the cycles of divsd; 1e-7
+  // relative, far below the 1/8 px disparity step).
+  const auto fb_f = static_cast<float>(fb);
   // Per-frame normals hashed from (frame seed, pixel pair): order-free; the hash's two 32-bit
   // halves give the pair (2q, 2q + 1) its two normals through the inverse-CDF table.
   const std::uint64_t frame_seed = internal::MixSeed(seed, static_cast<std::uint64_t>(frame_index));
@@ -128,7 +131,7 @@ void Renderer::Impl::AddDepthNoise(int frame_index, std::vector<float>* depth) c
       if (z_out[p] <= 0.0f) continue;
       constexpr int kHalfBits = 32;
       const auto bits = static_cast<std::uint32_t>(p == p0 ? a : a >> kHalfBits);
-      double disparity = fb / z_out[p] + s.disparity_noise_persistent * persistent_depth_noise[p] +
+      double disparity = static_cast<double>(fb_f / z_out[p]) + s.disparity_noise_persistent * persistent_depth_noise[p] +
                          s.disparity_noise_frame * TableNormal(inverse_normal_cdf, bits);
       if (s.disparity_step > 0.0)
         disparity = static_cast<double>(FastRound(disparity * inv_step)) * s.disparity_step;

@@ -129,7 +129,7 @@ void Renderer::Impl::BuildTexture() {
 }
 
 void Renderer::Impl::FractalBatch(int n, const double* x, const double* y,
-                                  const double* footprint, double* out,
+                                  const double* inv_footprint, double* out,
                                   FractalScratch* scratch) const {
   if (n <= 0) return;
   const auto count = static_cast<std::size_t>(n);
@@ -158,8 +158,8 @@ void Renderer::Impl::FractalBatch(int n, const double* x, const double* y,
   for (std::size_t i = 0; i < count; ++i) {
     xr[i] = static_cast<float>(x[i] - x0);
     yr[i] = static_cast<float>(y[i] - y0);
-    inv_fp[i] = static_cast<float>(1.0 / footprint[i]);
-    max_inv_fp = std::max(max_inv_fp, 1.0 / footprint[i]);
+    inv_fp[i] = static_cast<float>(inv_footprint[i]);
+    max_inv_fp = std::max(max_inv_fp, inv_footprint[i]);
     sum[i] = 0.0f;
   }
   const float* __restrict lat = lattice.data();
@@ -189,7 +189,8 @@ void Renderer::Impl::FractalBatch(int n, const double* x, const double* y,
 double Renderer::Impl::Fractal(double x, double y, double footprint,
                                FractalScratch* scratch) const {
   double out = 0.0;
-  FractalBatch(1, &x, &y, &footprint, &out, scratch);
+  const double inv_footprint = 1.0 / footprint;
+  FractalBatch(1, &x, &y, &inv_footprint, &out, scratch);
   return out;
 }
 
@@ -200,7 +201,8 @@ double Renderer::Impl::Fractal3(const Eigen::Vector3d& p, const Eigen::Vector3d&
   // The three planes' projections in one batch.
   const double x[3] = {p.y(), p.x() + 17.0, p.x()};
   const double y[3] = {p.z(), p.z(), p.y() + 31.0};
-  const double fp[3] = {footprint, footprint, footprint};
+  const double inv_fp = 1.0 / footprint;
+  const double fp[3] = {inv_fp, inv_fp, inv_fp};
   double f[3];
   FractalBatch(3, x, y, fp, f, scratch);
   return (w.x() * f[0] + w.y() * f[1] + w.z() * f[2]) / s;
@@ -258,8 +260,12 @@ Renderer::Impl::Rgb Renderer::Impl::Shade(const Hit& h, const Eigen::Vector3d& d
                                           const double* ground_noise,
                                           FractalScratch* scratch) const {
   if (!h.hit) return Sky(d);
-  if (h.material != Material::kWater)
-    return ShadeDiffuse(h, d, Footprint(h, d, focal), ground_noise, scratch);
+  if (h.material != Material::kWater) {
+    // Ground with its texture given needs no footprint.
+    const bool given = ground_noise != nullptr &&
+                       (h.material == Material::kGrass || h.material == Material::kTextureless);
+    return ShadeDiffuse(h, d, given ? 0.0 : Footprint(h, d, focal), ground_noise, scratch);
+  }
   // Still water is level, whatever the slope of the terrain mesh it is drawn on: a mirror tilted
   // with the ground would, at grazing incidence, send its reflected rays over the bumps ahead,
   // alternately into the sky and onto the ground, a high-contrast pattern that ORB takes for
