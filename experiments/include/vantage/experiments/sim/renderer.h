@@ -18,7 +18,8 @@
 //    λ_k = texture_max_wavelength / 2^k down to texture_min_wavelength, equal amplitude per
 //    octave (self-similar, as world.h's landmark model assumes), each faded out where λ_k falls
 //    below 4 pixel footprints and gone below 2 (an analytic mip-map: no aliasing, so the same
-//    ground looks the same from frame to frame). Objects use tri-planar noise.
+//    ground looks the same from frame to frame), evaluated in float. Objects use tri-planar
+//    noise.
 //    Grass: high contrast (`grass_contrast`); textureless ground: low contrast below FAST's
 //    lower threshold; water: no texture of its own.
 //  - Lighting: ambient + Lambertian sun of fixed direction.
@@ -27,7 +28,8 @@
 //    without a second bounce. The sky is a smooth elevation gradient (no clouds: no features).
 //
 // Depth: z of the first hit, through the feature backend's sensor model (ObserverOptions):
-// disparity δ = f_d b_d / z plus a persistent per-pixel and a per-frame Gaussian part,
+// disparity δ = f_d b_d / z plus a persistent per-pixel and a per-frame Gaussian part (the
+// per-frame normals by a tabulated inverse CDF: tails cut at 3.8 σ, variance 0.9998),
 // quantised to disparity_step, back to depth, times (1 + depth_scale_error). No depth outside
 // [min_range, max_range], and none on water (the chosen water-depth model: a structured-light
 // pattern is not returned by a specular surface, as the feature backend assumes for
