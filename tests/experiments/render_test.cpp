@@ -320,6 +320,14 @@ TEST(ImageObserverTest, RejectsBadOptions) {
   EXPECT_NE(cam2.status().message().find("key 'mesh_step' = 0 is out of range [0.01, 1]"),
             std::string::npos)
       << cam2.status().message();
+  // The texture's lattice coordinates must fit int32: 2e7 m / 0.002 m = 1e10 cells.
+  ImageObserverOptions bad3;
+  bad3.render.far_distance = 2e7;
+  StatusOr<ImageObserver> cam3 = ImageObserver::Create(&w, ObserverOptions{}, bad3, 1);
+  ASSERT_FALSE(cam3.ok());
+  EXPECT_NE(cam3.status().message().find("far_distance / texture_min_wavelength must be < 2^29"),
+            std::string::npos)
+      << cam3.status().message();
   // The same checks reach the configuration as camera.image_* keys.
   SimulatorOptions so;
   so.images.render.texture_min_wavelength = 3.0;  // > texture_max_wavelength

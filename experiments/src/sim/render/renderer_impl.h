@@ -120,7 +120,8 @@ struct Renderer::Impl {
   double Fractal(double x, double y, double footprint, FractalScratch* scratch) const;
   // Fractal at n points at once, out[i] at (x[i], y[i]) for footprint 1/inv_footprint[i]:
   // octave by octave over the points (the loops vectorise; an image row's points need similar
-  // octaves).
+  // octaves). The points lie within 2 far_distance of each other (hits of one camera), which
+  // keeps the lattice coordinates in int32 (RenderOptions::Schema).
   void FractalBatch(int n, const double* x, const double* y, const double* inv_footprint,
                     double* out, FractalScratch* scratch) const;
   // Tri-planar fractal noise for object surfaces (no parametrisation needed).

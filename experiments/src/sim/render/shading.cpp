@@ -198,13 +198,11 @@ double Renderer::Impl::Fractal3(const Eigen::Vector3d& p, const Eigen::Vector3d&
                                 double footprint, FractalScratch* scratch) const {
   const Eigen::Vector3d w = n.cwiseAbs();
   const double s = w.sum();
-  // The three planes' projections in one batch.
-  const double x[3] = {p.y(), p.x() + 17.0, p.x()};
-  const double y[3] = {p.z(), p.z(), p.y() + 31.0};
-  const double inv_fp = 1.0 / footprint;
-  const double fp[3] = {inv_fp, inv_fp, inv_fp};
-  double f[3];
-  FractalBatch(3, x, y, fp, f, scratch);
+  // One point per batch: the planes' coordinates differ by world distances (up to the world's
+  // size, not 2 far_distance: the int32 bound of FractalBatch's lattice coordinates).
+  const double f[3] = {Fractal(p.y(), p.z(), footprint, scratch),
+                       Fractal(p.x() + 17.0, p.z(), footprint, scratch),
+                       Fractal(p.x(), p.y() + 31.0, footprint, scratch)};
   return (w.x() * f[0] + w.y() * f[1] + w.z() * f[2]) / s;
 }
 
