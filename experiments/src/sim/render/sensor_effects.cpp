@@ -109,7 +109,6 @@ void Renderer::Impl::BuildSensorTables() {
   }
 }
 
-
 // The feature backend's disparity model (observer.h step 7).
 void Renderer::Impl::AddDepthNoise(int frame_index, std::vector<float>* depth) const {
   const ObserverOptions& s = sensor;
@@ -131,7 +130,8 @@ void Renderer::Impl::AddDepthNoise(int frame_index, std::vector<float>* depth) c
       if (z_out[p] <= 0.0f) continue;
       constexpr int kHalfBits = 32;
       const auto bits = static_cast<std::uint32_t>(p == p0 ? a : a >> kHalfBits);
-      double disparity = static_cast<double>(fb_f / z_out[p]) + s.disparity_noise_persistent * persistent_depth_noise[p] +
+      double disparity = static_cast<double>(fb_f / z_out[p]) +
+                         s.disparity_noise_persistent * persistent_depth_noise[p] +
                          s.disparity_noise_frame * TableNormal(inverse_normal_cdf, bits);
       if (s.disparity_step > 0.0)
         disparity = static_cast<double>(FastRound(disparity * inv_step)) * s.disparity_step;
@@ -165,8 +165,9 @@ std::vector<float> Renderer::Impl::MotionBlur(const std::vector<float>& linear,
       const std::size_t p = static_cast<std::size_t>(v) * W + u;
       const float z = z_true[p];
       const float inv_z = z > 0.0f ? 1.0f / z : inv_far;  // no hit: at far_distance
-      const Eigen::Vector2d track = ExposureTrack(K, twist, exposure, xn[static_cast<std::size_t>(u)],
-                                                  yn[static_cast<std::size_t>(v)], inv_z);
+      const Eigen::Vector2d track =
+          ExposureTrack(K, twist, exposure, xn[static_cast<std::size_t>(u)],
+                        yn[static_cast<std::size_t>(v)], inv_z);
       const auto b_sq = static_cast<float>(track.squaredNorm());
       if (b_sq < min_blur_sq) continue;
       // ceil(b) + 1 samples; ceil as an integer (no libm call on the SSE2 baseline) of b capped

@@ -36,7 +36,7 @@ int FloorInt(float x) {
 // smoothstepped offsets (sx, sy) and fade weight w at n points (x, y) [m, relative to the
 // batch's first point]; a function of its own so that GCC vectorises it (restrict parameters).
 struct OctaveFrame {
-  float cos_f, sin_f;  // rotation times frequency
+  float cos_f, sin_f;    // rotation times frequency
   float base_u, base_v;  // lattice coordinates of the batch's first point, in [0, kLattice)
   float wavelength;
 };
@@ -61,8 +61,8 @@ void OctaveCells(std::size_t n, const float* __restrict x, const float* __restri
     const int row = fv & (kLattice - 1);
     corner[i] = row * kLattice + row + (fu & (kLattice - 1));
     // The octave's fade: 0 where unresolved (min/max, not std::clamp: GCC vectorises these).
-    w[i] = std::min(std::max((o.wavelength * inv_footprint[i] - kFadeZeroF) * kFadeScale, 0.0f),
-                    1.0f);
+    w[i] =
+        std::min(std::max((o.wavelength * inv_footprint[i] - kFadeZeroF) * kFadeScale, 0.0f), 1.0f);
   }
 }
 
@@ -173,7 +173,8 @@ void Renderer::Impl::FractalBatch(int n, const double* x, const double* y,
     const auto cf = static_cast<float>(o.cos_f), sf = static_cast<float>(o.sin_f);
     const auto lambda = static_cast<float>(o.wavelength);
     // Lattice cells, smoothstepped offsets and fade weights (vectorised), ...
-    OctaveCells<kLattice, kLatticeStride>(count, xr, yr, inv_fp, {cf, sf, bu, bv, lambda}, sxs, sys, ws, corner);
+    OctaveCells<kLattice, kLatticeStride>(count, xr, yr, inv_fp, {cf, sf, bu, bv, lambda}, sxs, sys,
+                                          ws, corner);
     // ... then the bilinear value noise: the lattice loads are scalar (SSE2 has no gather).
     for (std::size_t i = 0; i < count; ++i) {
       const float* r0 = lat + corner[i];
