@@ -43,8 +43,6 @@ OptionSchema<ObserverOptions> WithDerivedMemberRules(OptionSchema<ObserverOption
                })
       .Require({}, "ObserverOptions::pyramid.patch_size must be finite and > 0",
                [](const O& o) { return Positive(o.pyramid.patch_size); })
-      .Require({}, "ObserverOptions::viewing_angle_exponent must be finite and >= 0",
-               [](const O& o) { return NonNegative(o.viewing_angle_exponent); })
       .Require({}, "ObserverOptions::blur_half must be finite and > 0",
                [](const O& o) { return Positive(o.blur_half); })
       .Require({}, "ObserverOptions::depth_focal and depth_baseline must be finite and > 0",
@@ -109,6 +107,10 @@ const OptionSchema<ObserverOptions>& ObserverOptions::Schema() {
           .Add({.key = "camera.exposure_time", .unit = "s", .doc = "sets motion blur", .lo = 0.0,
                 .hi = 0.2},
                &O::exposure_time)
+          .Add({.key = "camera.viewing_angle_exponent",
+                .doc = "detection probability falls as cos(view angle)^exponent", .lo = 0.0,
+                .hi = 10.0},
+               &O::viewing_angle_exponent)
           .Add({.key = "camera.detection_repeatability",
                 .doc = "correlation of a landmark's detection across frames", .lo = 0.0, .hi = 1.0},
                &O::detection_repeatability)
