@@ -102,8 +102,9 @@ namespace {
 
 // One frame's random stream. Every draw of a frame comes from it, in an order that fixes every
 // record: the ground candidates, the stored landmarks, their water reflections (a normal each),
-// then per kept feature its pixel, ripple and disparity normals and its descriptor's flip seed. The helpers that draw take it by reference: a copy, or a fresh
-// std::normal_distribution (which caches its second value), would change the stream.
+// then per kept feature its pixel, ripple and disparity normals and its descriptor's flip seed.
+// The helpers that draw take it by reference: a copy, or a fresh std::normal_distribution
+// (which caches its second value), would change the stream.
 struct FrameRandom {
   std::mt19937_64 rng;
   std::normal_distribution<double> normal{0.0, 1.0};
