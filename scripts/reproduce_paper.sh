@@ -23,7 +23,8 @@
 # Sim1, per layer in the mapping evaluation, per solver x degree in the ablation. Five is the only
 # count the paper states ("after repeating the simulation five times", Sec. V-B); it gives each
 # CI four degrees of freedom. The whole command took 38 min on the shared 2-core machine (load
-# 5-8; issue 12's sensing costs 8-10 s of CPU per simulated minute); --parts runs a subset.
+# 5-8; issue 12's sensing costs 8-10 s of CPU per simulated minute) before the feature model's
+# calibration, which costs more per frame (docs/reproduction.md); --parts runs a subset.
 # VANTAGE_BIN=path uses another vantage binary (with --skip-build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
